@@ -1,0 +1,15 @@
+# ARC-Bench workflow. Thin on purpose: configuration, includes and the `all` target; rules live
+# in workflow/rules/, logic in src/arcbench/.
+
+
+configfile: workflow.source_path("config.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/checkpoints.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets(),

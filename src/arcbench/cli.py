@@ -1,0 +1,118 @@
+"""The `arcbench` command: store maintenance and lineage inspection.
+
+Exit codes: 0 success, 1 a check failed (e.g. corrupt objects found), 2 bad input (a path that
+is not an artifact, a malformed config).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+from arcbench.errors import ArcbenchError
+from arcbench.provenance import Records, format_dot, format_tree, gc, lineage
+from arcbench.store import Store, resolve_root
+
+
+def _store(args: argparse.Namespace) -> Store:
+    """--store, else ARCBENCH_STORE, else `store:` of ./config.yaml, else the default root."""
+    if args.store is not None:
+        return Store(args.store)
+    configured = None
+    if Path("config.yaml").is_file():
+        configured = (yaml.safe_load(Path("config.yaml").read_text()) or {}).get("store")
+    return Store(resolve_root(configured))
+
+
+def cmd_put(args: argparse.Namespace) -> int:
+    store = _store(args)
+    for path in args.files:
+        print(f"{store.put_file(path)}  {path}")
+    return 0
+
+
+def cmd_verify(args: argparse.Namespace) -> int:
+    store = _store(args)
+    report = store.verify()
+    for name, actual, moved in report.corrupt:
+        print(f"CORRUPT {name}: bytes hash to {actual}; moved to {moved}", file=sys.stderr)
+    print(f"checked {report.checked} object(s) in {store.root}: {len(report.corrupt)} corrupt")
+    return 0 if report.ok else 1
+
+
+def cmd_gc(args: argparse.Namespace) -> int:
+    store = _store(args)
+    doomed = gc(store, [Path(r) for r in args.roots], dry_run=not args.yes)
+    verb = "removed" if args.yes else "would remove"
+    for name in doomed:
+        print(f"{verb} {name}")
+    print(f"{verb} {len(doomed)} object(s){'' if args.yes else ' (dry run; pass --yes to delete)'}")
+    return 0
+
+
+def cmd_ls(args: argparse.Namespace) -> int:
+    store = _store(args)
+    names: dict[str, set[str]] = {}
+    for rec_sha, record in Records(store).latest():
+        wildcards = " ".join(f"{k}={v}" for k, v in record["wildcards"].items())
+        names.setdefault(rec_sha, set()).add(f"run record of {record['rule']} [{wildcards}]")
+        for out in record["outputs"]:
+            names.setdefault(out["sha256"], set()).add(f"{out['path']} ({record['rule']})")
+    for sha in store.iter_objects():
+        size = store.object_path(sha).stat().st_size
+        label = ", ".join(sorted(names.get(sha, set()))) or "-"
+        print(f"{sha}  {size:>12}  {label}")
+    return 0
+
+
+def cmd_prov(args: argparse.Namespace) -> int:
+    tree = lineage(_store(args), args.path)
+    if args.json:
+        print(json.dumps(tree, indent=2, sort_keys=True))
+    elif args.dot:
+        print(format_dot(tree))
+    else:
+        print(format_tree(tree))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="arcbench", description=__doc__.splitlines()[0])
+    parser.add_argument("--store", help="store root (default: $ARCBENCH_STORE, config.yaml `store:`, .arcbench/store)")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    store = sub.add_parser("store", help="content-addressed artifact store").add_subparsers(dest="action", required=True)
+    put = store.add_parser("put", help="put files into the store, print their sha256")
+    put.add_argument("files", nargs="+")
+    put.set_defaults(func=cmd_put)
+    store.add_parser("verify", help="re-hash every object; quarantine and report corrupt ones").set_defaults(func=cmd_verify)
+    gcp = store.add_parser("gc", help="remove objects outside the lineage of the current results")
+    gcp.add_argument("--yes", action="store_true", help="really delete (default: dry run)")
+    gcp.add_argument("--roots", nargs="+", default=["results", "resources"], help="folders whose files are kept, with their lineage")
+    gcp.set_defaults(func=cmd_gc)
+    store.add_parser("ls", help="list objects with size and the paths that produced them").set_defaults(func=cmd_ls)
+
+    prov = sub.add_parser("prov", help="lineage of a workflow artifact back to its sources")
+    prov.add_argument("path")
+    fmt = prov.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true", help="the lineage tree as JSON")
+    fmt.add_argument("--dot", action="store_true", help="the lineage graph as Graphviz")
+    prov.set_defaults(func=cmd_prov)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ArcbenchError, OSError) as err:  # bad input: a clear message, exit 2
+        print(f"arcbench: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,110 @@
+"""Code fingerprints: a rule reruns when, and only when, code that can change its outputs changed.
+
+Snakemake tracks a `script:` file by mtime and does not see the modules it imports at all. The
+fingerprint hashes the script plus the source of every `arcbench` module it imports, transitively
+(found by parsing `import` statements, so nothing is executed), and is passed to every rule as
+`params: code=...`; Snakemake's params trigger then reruns exactly the affected jobs.
+
+Excluded, because they cannot change any result's bytes (a change there must not rerun the
+workflow):
+
+- `arcbench.store`, `arcbench.atomicio` - where bytes are kept and how files are replaced;
+- `arcbench.provenance` - what is recorded about a job, not what it computes;
+- `arcbench.fingerprint` - this module;
+- `arcbench.cli` - the command-line front end;
+- `arcbench.errors` - exception types and their messages;
+- `arcbench.fetch` - the downloader: its output is pinned by SHA-256 (or its hash recorded), so
+  a change to retry or resume logic cannot change the bytes it delivers.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+import os
+from functools import lru_cache
+from pathlib import Path
+
+PACKAGE = "arcbench"
+PACKAGE_DIR = Path(__file__).resolve().parent
+INFRASTRUCTURE = frozenset(
+    {
+        "arcbench.store",
+        "arcbench.atomicio",
+        "arcbench.provenance",
+        "arcbench.fingerprint",
+        "arcbench.cli",
+        "arcbench.errors",
+        "arcbench.fetch",
+    }
+)
+
+
+def module_file(name: str) -> Path | None:
+    """Source file of an `arcbench` module or package, or None if there is no such module."""
+    parts = name.split(".")
+    if parts[0] != PACKAGE:
+        return None
+    base = PACKAGE_DIR.joinpath(*parts[1:])
+    if (base / "__init__.py").is_file():
+        return base / "__init__.py"
+    if base.with_suffix(".py").is_file():
+        return base.with_suffix(".py")
+    return None
+
+
+def _imported_modules(source: Path, module: str | None) -> set[str]:
+    """`arcbench` modules imported by one file (including parent packages that import runs)."""
+    tree = ast.parse(source.read_text(), filename=str(source))
+    package = module if source.name == "__init__.py" else (module.rpartition(".")[0] if module else None)
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level and package:
+                anchor = package.split(".")
+                anchor = anchor[: len(anchor) - node.level + 1]
+                base = ".".join([*anchor, node.module] if node.module else anchor)
+            else:
+                base = node.module or ""
+            # `from arcbench.x import y`: y may be a submodule or an attribute.
+            names = [base] + [f"{base}.{alias.name}" for alias in node.names]
+        else:
+            continue
+        for name in names:
+            parts = name.split(".")
+            for i in range(1, len(parts) + 1):  # importing a.b.c runs a and a.b as well
+                candidate = ".".join(parts[:i])
+                if module_file(candidate) is not None:
+                    found.add(candidate)
+    return found
+
+
+def imported_closure(script: str | os.PathLike[str]) -> list[str]:
+    """Every `arcbench` module the script imports, directly or through other modules, sorted."""
+    seen: set[str] = set()
+    todo = sorted(_imported_modules(Path(script), None))
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        path = module_file(name)
+        if path is not None:
+            todo.extend(sorted(_imported_modules(path, name) - seen))
+    return sorted(seen)
+
+
+@lru_cache(maxsize=None)
+def code_fingerprint(script: str) -> str:
+    """SHA-256 over the script and the result-affecting modules it imports (see module docstring)."""
+    digest = hashlib.sha256()
+    digest.update(b"script\0" + Path(script).read_bytes())
+    for name in imported_closure(script):
+        if name in INFRASTRUCTURE:
+            continue
+        path = module_file(name)
+        assert path is not None
+        digest.update(f"\0module {name}\0".encode() + path.read_bytes())
+    return digest.hexdigest()

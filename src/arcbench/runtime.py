@@ -1,0 +1,57 @@
+"""Thread and randomness settings shared by every job, so reruns give byte-identical artifacts.
+
+Floating-point reductions depend on how work is split across threads, so the thread count is part
+of the result: it comes from the rule's `threads` (config), never from the machine.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import sys
+
+import numpy as np
+
+THREAD_ENV_VARS = (
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "VECLIB_MAXIMUM_THREADS",
+    "NUMEXPR_NUM_THREADS",
+)
+
+
+def configure_threads(threads: int) -> None:
+    """Cap BLAS/OpenMP pools (and torch, if loaded) at `threads`."""
+    from threadpoolctl import threadpool_limits
+
+    for var in THREAD_ENV_VARS:
+        os.environ[var] = str(threads)
+    threadpool_limits(limits=threads)
+    if "torch" in sys.modules:
+        configure_torch(threads)
+
+
+def configure_torch(threads: int) -> None:
+    """Deterministic torch on `threads` intra-op threads (call after importing torch)."""
+    import torch
+
+    torch.set_num_threads(threads)
+    torch.use_deterministic_algorithms(True)
+    torch.set_flush_denormal(True)  # avoids 100x slow-downs when CEM samples concentrate
+
+
+def rng(seed: int, *stream: int | str) -> np.random.Generator:
+    """A generator for one named stream of one seed, independent of every other stream.
+
+    Deriving streams from (seed, name) rather than drawing them in sequence means adding a new
+    consumer never shifts the numbers an existing one sees.
+    """
+    words = [seed] + [_word(s) for s in stream]
+    return np.random.default_rng(np.random.SeedSequence(words))
+
+
+def _word(item: int | str) -> int:
+    if isinstance(item, int):
+        return item
+    return int.from_bytes(hashlib.sha256(item.encode()).digest()[:8], "little")

@@ -1,0 +1,194 @@
+"""Shared fixtures: a local HTTP server, and one smoke build of the DAG per test session.
+
+The smoke build runs from a copy of the repository (so tests may edit its modules to check
+partial rebuilds) in a temporary working directory with its own store.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import threading
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+REPO_PARTS = ("Snakefile", "config.yaml", "environment.lock", "workflow", "src", "locks")
+
+
+def copy_repo(dest: Path) -> Path:
+    """Copy what the workflow needs (not .venv, results or caches) to `dest`."""
+    dest.mkdir(parents=True)
+    ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", ".snakemake")
+    for part in REPO_PARTS:
+        src = REPO / part
+        if src.is_dir():
+            shutil.copytree(src, dest / part, ignore=ignore)
+        elif src.is_file():
+            shutil.copy2(src, dest / part)
+    return dest
+
+
+@dataclass
+class Workflow:
+    """A working directory with its own store and config overlay, running a given repo copy."""
+
+    repo: Path
+    workdir: Path
+    overlay: dict = field(default_factory=dict)
+
+    @property
+    def store(self) -> Path:
+        return self.workdir / ".arcbench" / "store"
+
+    @property
+    def env(self) -> dict[str, str]:
+        env = {k: v for k, v in os.environ.items() if k != "ARCBENCH_STORE"}
+        env["PYTHONPATH"] = str(self.repo / "src")
+        return env
+
+    def write_overlay(self) -> Path:
+        path = self.workdir / "overlay.yaml"
+        path.write_text(yaml.safe_dump({"store": str(self.store), **self.overlay}))
+        return path
+
+    def snakemake(self, *args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
+        cmd = [
+            str(BIN / "snakemake"),
+            "-s", str(self.repo / "Snakefile"),
+            "--directory", str(self.workdir),
+            "--configfile", str(self.write_overlay()),
+            "--cores", "2",
+            *args,
+        ]  # fmt: skip
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=self.env)
+        if check and proc.returncode != 0:
+            raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}")
+        return proc
+
+    def arcbench(self, *args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [str(BIN / "arcbench"), "--store", str(self.store), *args],
+            capture_output=True,
+            text=True,
+            cwd=self.workdir,
+            env=self.env,
+        )
+
+
+def scheduled_jobs(dry_run_stdout: str) -> dict[str, int]:
+    """Rule -> job count from the 'Job stats' table of a dry run (empty when nothing to do)."""
+    counts: dict[str, int] = {}
+    lines = dry_run_stdout.splitlines()
+    if "Job stats:" not in lines:
+        return counts
+    for line in lines[lines.index("Job stats:") + 3 :]:
+        parts = line.split()
+        if len(parts) != 2 or parts[0] == "total":
+            break
+        counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def make_checkpoint_source(folder: Path, size: int = 300_000) -> tuple[Path, str]:
+    """A file to serve as a checkpoint download, with its sha256."""
+    folder.mkdir(parents=True, exist_ok=True)
+    data = hashlib.sha256(b"arcbench-test").digest() * (size // 32)
+    path = folder / "checkpoint.pth"
+    path.write_bytes(data)
+    return path, hashlib.sha256(data).hexdigest()
+
+
+SMOKE_TARGETS = ("all", "resources/checkpoints/local_test.pth")
+
+
+@pytest.fixture(scope="session")
+def smoke(tmp_path_factory: pytest.TempPathFactory) -> Workflow:
+    """The smoke-scale DAG, built once per session, from a private copy of the repository."""
+    base = tmp_path_factory.mktemp("smoke")
+    source, sha = make_checkpoint_source(base / "upstream")
+    wf = Workflow(
+        repo=copy_repo(base / "repo"),
+        workdir=base / "work",
+        overlay={"scale": "smoke", "checkpoints": {"local_test": {"url": source.as_uri(), "sha256": sha}}},
+    )
+    wf.workdir.mkdir()
+    wf.snakemake(*SMOKE_TARGETS)
+    return wf
+
+
+# -- a local HTTP server ------------------------------------------------------------------------
+@dataclass
+class Served:
+    """What the test server serves at one path, and how it misbehaves."""
+
+    data: bytes
+    drop_after: int | None = None  # close the connection after this many body bytes, once
+    ranges: bool = True  # honour Range requests
+    status: int = 200
+
+
+class LocalServer:
+    """ThreadingHTTPServer on 127.0.0.1 with per-path behaviour and a log of requests."""
+
+    def __init__(self) -> None:
+        self.files: dict[str, Served] = {}
+        self.requests: list[tuple[str, str | None]] = []  # (path, Range header)
+        outer = self
+
+        class Handler(BaseHTTPRequestHandler):
+            def log_message(self, *args: object) -> None:
+                pass
+
+            def do_GET(self) -> None:
+                outer.requests.append((self.path, self.headers.get("Range")))
+                served = outer.files.get(self.path)
+                if served is None or served.status != 200:
+                    self.send_error(served.status if served else 404)
+                    return
+                start = 0
+                rng = self.headers.get("Range")
+                if rng and served.ranges:
+                    start = int(rng.removeprefix("bytes=").split("-")[0])
+                    self.send_response(206)
+                    self.send_header("Content-Range", f"bytes {start}-{len(served.data) - 1}/{len(served.data)}")
+                else:
+                    self.send_response(200)
+                body = served.data[start:]
+                self.send_header("Content-Length", str(len(body)))
+                self.end_headers()
+                if served.drop_after is not None:
+                    cut = served.drop_after
+                    served.drop_after = None
+                    self.wfile.write(body[:cut])
+                    self.wfile.flush()
+                    self.close_connection = True
+                    self.connection.shutdown(2)
+                    return
+                self.wfile.write(body)
+
+        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
+
+    def url(self, path: str) -> str:
+        return f"http://127.0.0.1:{self.httpd.server_address[1]}{path}"
+
+
+@pytest.fixture
+def http_server() -> Iterator[LocalServer]:
+    server = LocalServer()
+    server.thread.start()
+    try:
+        yield server
+    finally:
+        server.httpd.shutdown()
+        server.httpd.server_close()
