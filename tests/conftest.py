@@ -72,7 +72,9 @@ class Workflow:
         ]  # fmt: skip
         proc = subprocess.run(cmd, capture_output=True, text=True, env=self.env)
         if check and proc.returncode != 0:
-            raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}")
+            raise AssertionError(
+                f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}"
+            )
         return proc
 
     def arcbench(self, *args: str) -> subprocess.CompletedProcess[str]:
@@ -95,7 +97,8 @@ def scheduled_jobs(dry_run_stdout: str) -> dict[str, int]:
         parts = line.split()
         if len(parts) != 2 or parts[0] == "total":
             break
-        counts[parts[0]] = int(parts[1])
+        if parts[0] != "all":  # the target rule has no outputs, so a dry run always lists it
+            counts[parts[0]] = int(parts[1])
     return counts
 
 
@@ -119,7 +122,10 @@ def smoke(tmp_path_factory: pytest.TempPathFactory) -> Workflow:
     wf = Workflow(
         repo=copy_repo(base / "repo"),
         workdir=base / "work",
-        overlay={"scale": "smoke", "checkpoints": {"local_test": {"url": source.as_uri(), "sha256": sha}}},
+        overlay={
+            "scale": "smoke",
+            "checkpoints": {"local_test": {"url": source.as_uri(), "sha256": sha}},
+        },
     )
     wf.workdir.mkdir()
     wf.snakemake(*SMOKE_TARGETS)
@@ -160,7 +166,9 @@ class LocalServer:
                 if rng and served.ranges:
                     start = int(rng.removeprefix("bytes=").split("-")[0])
                     self.send_response(206)
-                    self.send_header("Content-Range", f"bytes {start}-{len(served.data) - 1}/{len(served.data)}")
+                    self.send_header(
+                        "Content-Range", f"bytes {start}-{len(served.data) - 1}/{len(served.data)}"
+                    )
                 else:
                     self.send_response(200)
                 body = served.data[start:]

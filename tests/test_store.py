@@ -50,7 +50,7 @@ def test_verify_quarantines_a_flipped_byte_and_reports_it(tmp_path: Path) -> Non
     report = store.verify()
     assert not report.ok
     assert [name for name, _, _ in report.corrupt] == [bad]
-    name, actual, moved = report.corrupt[0]
+    _, actual, moved = report.corrupt[0]
     assert actual == sha256_file(moved) and actual != bad
     assert moved.parent == tmp_path / "store" / "quarantine"
     assert not store.has(bad) and store.has(good)
@@ -67,7 +67,9 @@ def test_cli_verify_exit_codes_name_the_object(tmp_path: Path) -> None:
     assert sha in proc.stderr
 
 
-def test_gc_keeps_lineage_of_current_results_and_removes_the_rest(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_gc_keeps_lineage_of_current_results_and_removes_the_rest(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     monkeypatch.chdir(tmp_path)
     store = Store(tmp_path / "store")
     Path("results").mkdir()
@@ -107,7 +109,11 @@ def test_killed_put_leaves_no_object(tmp_path: Path) -> None:
     fifo = tmp_path / "pipe"
     os.mkfifo(fifo)
     child = subprocess.Popen(
-        [sys.executable, "-c", f"from arcbench.store import Store; Store({str(store.root)!r}).put_file({str(fifo)!r})"]
+        [
+            sys.executable,
+            "-c",
+            f"from arcbench.store import Store; Store({str(store.root)!r}).put_file({str(fifo)!r})",
+        ]
     )
     with open(fifo, "wb") as pipe:
         pipe.write(b"x" * (3 << 20))  # more than one chunk: the child is mid-copy

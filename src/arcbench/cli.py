@@ -82,19 +82,33 @@ def cmd_prov(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="arcbench", description=__doc__.splitlines()[0])
-    parser.add_argument("--store", help="store root (default: $ARCBENCH_STORE, config.yaml `store:`, .arcbench/store)")
+    parser.add_argument(
+        "--store",
+        help="store root (default: $ARCBENCH_STORE, config.yaml `store:`, .arcbench/store)",
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
-    store = sub.add_parser("store", help="content-addressed artifact store").add_subparsers(dest="action", required=True)
+    store = sub.add_parser("store", help="content-addressed artifact store").add_subparsers(
+        dest="action", required=True
+    )
     put = store.add_parser("put", help="put files into the store, print their sha256")
     put.add_argument("files", nargs="+")
     put.set_defaults(func=cmd_put)
-    store.add_parser("verify", help="re-hash every object; quarantine and report corrupt ones").set_defaults(func=cmd_verify)
+    store.add_parser(
+        "verify", help="re-hash every object; quarantine and report corrupt ones"
+    ).set_defaults(func=cmd_verify)
     gcp = store.add_parser("gc", help="remove objects outside the lineage of the current results")
     gcp.add_argument("--yes", action="store_true", help="really delete (default: dry run)")
-    gcp.add_argument("--roots", nargs="+", default=["results", "resources"], help="folders whose files are kept, with their lineage")
+    gcp.add_argument(
+        "--roots",
+        nargs="+",
+        default=["results", "resources"],
+        help="folders whose files are kept, with their lineage",
+    )
     gcp.set_defaults(func=cmd_gc)
-    store.add_parser("ls", help="list objects with size and the paths that produced them").set_defaults(func=cmd_ls)
+    store.add_parser(
+        "ls", help="list objects with size and the paths that produced them"
+    ).set_defaults(func=cmd_ls)
 
     prov = sub.add_parser("prov", help="lineage of a workflow artifact back to its sources")
     prov.add_argument("path")

@@ -24,7 +24,9 @@ def validate(config: dict[str, Any], schema_path: str | Path, source: str = "con
     """Raise `ConfigError` listing every violation of the schema, or return None."""
     schema = load_yaml(schema_path)
     validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(config), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
+    errors = sorted(
+        validator.iter_errors(config), key=lambda e: (list(map(str, e.absolute_path)), e.validator)
+    )
     if errors:
         lines = [f"{source}: {len(errors)} invalid setting(s) (schema {schema_path}):"]
         lines += [f"  - {describe(err)}" for err in errors]
@@ -49,7 +51,12 @@ def describe(err: jsonschema.ValidationError) -> str:
         case "enum":
             return f"key '{key}': expected one of {vv}, got {got}"
         case "minimum" | "exclusiveMinimum" | "maximum" | "exclusiveMaximum":
-            op = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}[err.validator]
+            op = {
+                "minimum": ">=",
+                "exclusiveMinimum": ">",
+                "maximum": "<=",
+                "exclusiveMaximum": "<",
+            }[err.validator]
             return f"key '{key}': expected a number {op} {vv}, got {got}"
         case "pattern":
             return f"key '{key}': expected a string matching {vv!r}, got {got}"

@@ -17,7 +17,9 @@ class ChecksumMismatch(ArcbenchError):
     """Bytes whose SHA-256 differs from the pinned one; nothing was stored."""
 
     def __init__(self, what: str, expected: str, actual: str) -> None:
-        super().__init__(f"{what}: sha256 mismatch: expected {expected}, got {actual}; nothing was stored")
+        super().__init__(
+            f"{what}: sha256 mismatch: expected {expected}, got {actual}; nothing was stored"
+        )
         self.expected = expected
         self.actual = actual
 

@@ -72,7 +72,9 @@ def fetch(
         )
     scheme = urllib.parse.urlparse(entry.url).scheme
     if scheme not in ("http", "https", "file"):
-        raise FetchError(f"checkpoint '{entry.name}': unsupported URL scheme '{scheme}' in {entry.url} (expected https, http or file)")
+        raise FetchError(
+            f"checkpoint '{entry.name}': unsupported URL scheme '{scheme}' in {entry.url} (expected https, http or file)"
+        )
     partial_dir = store.root / "partial"
     partial_dir.mkdir(parents=True, exist_ok=True)
     partial = partial_dir / (hashlib.sha256(entry.url.encode()).hexdigest()[:32] + ".part")
@@ -87,18 +89,26 @@ def fetch(
             break
         except (OSError, http.client.HTTPException) as err:
             error = err
-            if isinstance(err, urllib.error.HTTPError) and 400 <= err.code < 500 and err.code not in (408, 429):
+            if (
+                isinstance(err, urllib.error.HTTPError)
+                and 400 <= err.code < 500
+                and err.code not in (408, 429)
+            ):
                 partial.unlink(missing_ok=True)
                 break  # a client error will not go away by retrying
     if error is not None:
         # The partial file is kept after transient failures: the next run resumes from it.
-        raise FetchError(f"checkpoint '{entry.name}': {entry.url} failed after {attempt + 1} attempt(s): {error}")
+        raise FetchError(
+            f"checkpoint '{entry.name}': {entry.url} failed after {attempt + 1} attempt(s): {error}"
+        )
 
     size = partial.stat().st_size
     actual = sha256_file(partial)
     if entry.size is not None and size != entry.size:
         partial.unlink()
-        raise FetchError(f"checkpoint '{entry.name}': {entry.url}: expected size {entry.size} bytes, got {size}; nothing was stored")
+        raise FetchError(
+            f"checkpoint '{entry.name}': {entry.url}: expected size {entry.size} bytes, got {size}; nothing was stored"
+        )
     if entry.sha256 is not None and actual != entry.sha256.lower():
         partial.unlink()
         raise ChecksumMismatch(f"checkpoint '{entry.name}' ({entry.url})", entry.sha256, actual)

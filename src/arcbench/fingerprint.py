@@ -22,7 +22,7 @@ from __future__ import annotations
 import ast
 import hashlib
 import os
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 PACKAGE = "arcbench"
@@ -56,7 +56,9 @@ def module_file(name: str) -> Path | None:
 def _imported_modules(source: Path, module: str | None) -> set[str]:
     """`arcbench` modules imported by one file (including parent packages that import runs)."""
     tree = ast.parse(source.read_text(), filename=str(source))
-    package = module if source.name == "__init__.py" else (module.rpartition(".")[0] if module else None)
+    package = (
+        module if source.name == "__init__.py" else (module.rpartition(".")[0] if module else None)
+    )
     found: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -96,7 +98,7 @@ def imported_closure(script: str | os.PathLike[str]) -> list[str]:
     return sorted(seen)
 
 
-@lru_cache(maxsize=None)
+@cache
 def code_fingerprint(script: str) -> str:
     """SHA-256 over the script and the result-affecting modules it imports (see module docstring)."""
     digest = hashlib.sha256()

@@ -76,7 +76,10 @@ def git_state(repo: Path = REPO_ROOT) -> dict[str, Any]:
     """Commit and dirty flag of the code that ran (None outside a git checkout)."""
     try:
         commit = subprocess.run(
-            ["git", "-C", str(repo), "rev-parse", "HEAD"], capture_output=True, text=True, check=True
+            ["git", "-C", str(repo), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=True,
         ).stdout.strip()
         status = subprocess.run(
             ["git", "-C", str(repo), "status", "--porcelain", "--untracked-files=no"],
@@ -114,7 +117,9 @@ class Records:
             entry = self.index_dir / out["sha256"][:2] / out["sha256"] / rec_sha
             entry.parent.mkdir(parents=True, exist_ok=True)
             entry.touch()
-        pointer = self.runs_dir / record["rule"] / f"{job_key(record['rule'], record['wildcards'])}.json"
+        pointer = (
+            self.runs_dir / record["rule"] / f"{job_key(record['rule'], record['wildcards'])}.json"
+        )
         atomic_write_bytes(pointer, canonical_json({"record": rec_sha}))
         return rec_sha
 
@@ -126,7 +131,11 @@ class Records:
         folder = self.index_dir / sha[:2] / sha
         if not folder.is_dir():
             return []
-        found = [(entry.name, self.load(entry.name)) for entry in folder.iterdir() if self.store.has(entry.name)]
+        found = [
+            (entry.name, self.load(entry.name))
+            for entry in folder.iterdir()
+            if self.store.has(entry.name)
+        ]
         return sorted(found, key=lambda item: item[1]["end"], reverse=True)
 
     def latest(self) -> Iterator[tuple[str, dict[str, Any]]]:
@@ -212,7 +221,9 @@ class Job:
     def _declared(self, path: str | os.PathLike[str]) -> str:
         key = str(path)
         if key not in self.outputs:
-            raise ArcbenchError(f"rule {self.rule}: {key} is not a declared output ({', '.join(self.outputs)})")
+            raise ArcbenchError(
+                f"rule {self.rule}: {key} is not a declared output ({', '.join(self.outputs)})"
+            )
         return key
 
     # finishing
@@ -275,29 +286,32 @@ def job(smk: Any) -> Iterator[Job]:
 
 @contextlib.contextmanager
 def _redirect_to_log(log: str | None) -> Iterator[None]:
-    """Send fds 1 and 2 to the job log so output from C extensions lands there too."""
+    """Send stdout and stderr to the job log, at the fd level too, so output from C extensions
+    and tqdm bars land there as well as Python prints and the traceback of a failure."""
     if log is None:
         yield
         return
     Path(log).parent.mkdir(parents=True, exist_ok=True)
     sys.stdout.flush()
     sys.stderr.flush()
-    saved = os.dup(1), os.dup(2)
-    with open(log, "ab", buffering=0) as handle:
+    saved_fds = os.dup(1), os.dup(2)
+    saved_streams = sys.stdout, sys.stderr
+    with open(log, "a", buffering=1) as handle:
         os.dup2(handle.fileno(), 1)
         os.dup2(handle.fileno(), 2)
+        sys.stdout = sys.stderr = handle
         try:
             yield
         except BaseException:
-            traceback.print_exc()
+            traceback.print_exc(file=handle)
             raise
         finally:
-            sys.stdout.flush()
-            sys.stderr.flush()
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            os.close(saved[0])
-            os.close(saved[1])
+            handle.flush()
+            sys.stdout, sys.stderr = saved_streams
+            os.dup2(saved_fds[0], 1)
+            os.dup2(saved_fds[1], 2)
+            os.close(saved_fds[0])
+            os.close(saved_fds[1])
 
 
 # -- lineage ------------------------------------------------------------------------------------
@@ -322,13 +336,23 @@ def _node(records: Records, path: str, sha: str, seen: dict[str, dict[str, Any]]
     if not producers:
         node["job"] = None  # a source: committed file or external input
         return node
-    rec_sha, record = next(((s, r) for s, r in producers if any(o["path"] == path for o in r["outputs"])), producers[0])
+    rec_sha, record = next(
+        ((s, r) for s, r in producers if any(o["path"] == path for o in r["outputs"])), producers[0]
+    )
     if rec_sha in seen:
-        node["job"] = {"record": rec_sha, "rule": record["rule"], "wildcards": record["wildcards"], "repeated": True}
+        node["job"] = {
+            "record": rec_sha,
+            "rule": record["rule"],
+            "wildcards": record["wildcards"],
+            "repeated": True,
+        }
         return node
     job_info = {
         "record": rec_sha,
-        **{k: record[k] for k in ("rule", "wildcards", "code", "git", "packages", "start", "end", "sources")},
+        **{
+            k: record[k]
+            for k in ("rule", "wildcards", "code", "git", "packages", "start", "end", "sources")
+        },
     }
     job_info["environment_lock_sha256"] = record["environment_lock_sha256"]
     seen[rec_sha] = job_info
@@ -355,7 +379,9 @@ def format_tree(tree: dict[str, Any]) -> str:
             return
         git = job_info["git"]
         commit = (git["commit"] or "no-git")[:10] + (" dirty" if git["dirty"] else "")
-        lines.append(f"{child_prefix}   <- rule {job_info['rule']} [{wc}] code {str(job_info['code'])[:12]} git {commit}")
+        lines.append(
+            f"{child_prefix}   <- rule {job_info['rule']} [{wc}] code {str(job_info['code'])[:12]} git {commit}"
+        )
         pkgs = " ".join(f"{k}={v}" for k, v in job_info["packages"].items() if v)
         lines.append(f"{child_prefix}      packages: {pkgs}")
         for src in job_info["sources"]:

@@ -164,7 +164,9 @@ class Store:
         if verify:
             actual = hashlib.sha256(data).hexdigest()
             if actual != sha:
-                raise CorruptObject(f"store object {path}: expected sha256 {sha}, bytes hash to {actual}")
+                raise CorruptObject(
+                    f"store object {path}: expected sha256 {sha}, bytes hash to {actual}"
+                )
         return data
 
     def materialize(self, sha: str, dest: str | os.PathLike[str]) -> None:
@@ -175,7 +177,9 @@ class Store:
                 digest.update(chunk)
                 out.write(chunk)
             if digest.hexdigest() != sha:
-                raise CorruptObject(f"store object {sha} hashes to {digest.hexdigest()}; {dest} not written")
+                raise CorruptObject(
+                    f"store object {sha} hashes to {digest.hexdigest()}; {dest} not written"
+                )
 
     # -- maintenance --------------------------------------------------------------------------
     def verify(self) -> VerifyReport:

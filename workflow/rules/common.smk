@@ -1,5 +1,6 @@
 # Shared helpers: config validation at DAG start, the editable-install check, code
 # fingerprints and the per-rule settings passed as params.
+import re
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -31,6 +32,15 @@ except ConfigError as err:
 def fingerprint(script):
     """Code fingerprint of a workflow script (see arcbench.fingerprint)."""
     return code_fingerprint(str(REPO / "workflow" / "scripts" / script))
+
+
+def checkpoint_entry(wildcards):
+    """The config entry of one checkpoint, plus the download settings (both are params)."""
+    return {
+        **config["checkpoints"][wildcards.name],
+        "allow_unpinned": config["allow_unpinned"],
+        **config["fetch"],
+    }
 
 
 def all_targets():

@@ -49,8 +49,5 @@ properties:
       required: [url, sha256]
       properties:
         url: {type: string, pattern: "^(https?|file)://.+"}
-        sha256:
-          oneOf:
-            - {type: "null"}
-            - {type: string, pattern: "^[0-9a-f]{64}$"}
+        sha256: {type: [string, "null"], pattern: "^[0-9a-f]{64}$"}
         size: {type: integer, minimum: 0}

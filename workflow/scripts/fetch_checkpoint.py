@@ -25,6 +25,10 @@ with job(snakemake) as j:
     )
     bar.close()
     if not result.pinned:
-        print(f"UNPINNED checkpoint '{entry.name}': computed sha256 {result.sha256} (pin it in config)")
-    j.sources.append({"url": entry.url, "sha256": result.sha256, "pinned": result.pinned, "size": result.size})
+        print(
+            f"UNPINNED checkpoint '{entry.name}': computed sha256 {result.sha256} (pin it in config)"
+        )
+    j.sources.append(
+        {"url": entry.url, "sha256": result.sha256, "pinned": result.pinned, "size": result.size}
+    )
     j.adopt(snakemake.output[0], result.sha256)

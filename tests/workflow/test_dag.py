@@ -1,0 +1,149 @@
+"""The DAG end to end at smoke scale: provenance, partial rebuilds, config errors, fetch errors.
+
+Uses the session's shared smoke build (conftest.smoke); tests that need a failing run use a
+working directory of their own.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from conftest import REPO, Workflow, make_checkpoint_source, scheduled_jobs
+
+from arcbench.store import sha256_file
+
+CHECKPOINT = "resources/checkpoints/local_test.pth"
+
+
+def _walk(node: dict):
+    yield node
+    job = node.get("job") or {}
+    for kid in job.get("inputs", []):
+        yield from _walk(kid)
+
+
+def test_prov_json_lists_inputs_with_hashes_matching_the_files(smoke: Workflow) -> None:
+    proc = smoke.arcbench("prov", CHECKPOINT, "--json")
+    assert proc.returncode == 0, proc.stderr
+    tree = json.loads(proc.stdout)
+    assert tree["job"]["rule"] == "fetch_checkpoint"
+    source = tree["job"]["sources"][0]
+    assert source["url"].startswith("file://") and source["pinned"]
+    for node in _walk(tree):
+        assert node["sha256"] == sha256_file(smoke.workdir / node["path"]), node["path"]
+    assert sha256_file(smoke.workdir / CHECKPOINT) == source["sha256"]
+
+
+def test_prov_text_and_dot(smoke: Workflow) -> None:
+    text = smoke.arcbench("prov", CHECKPOINT)
+    assert text.returncode == 0 and "rule fetch_checkpoint [name=local_test]" in text.stdout
+    dot = smoke.arcbench("prov", CHECKPOINT, "--dot")
+    assert dot.returncode == 0 and dot.stdout.startswith("digraph lineage")
+
+
+def test_prov_of_a_non_artifact_exits_2(smoke: Workflow) -> None:
+    proc = smoke.arcbench("prov", "overlay.yaml")
+    assert proc.returncode == 2 and "not a workflow artifact" in proc.stderr
+
+
+def test_store_of_the_smoke_build_verifies(smoke: Workflow) -> None:
+    proc = smoke.arcbench("store", "verify")
+    assert proc.returncode == 0, proc.stderr
+    assert (
+        smoke.arcbench("store", "gc")
+        .stdout.strip()
+        .endswith("would remove 0 object(s) (dry run; pass --yes to delete)")
+    )
+
+
+def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
+    """Nothing reruns when nothing changed; an edit reruns exactly the rules that import it."""
+    assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
+    cases = {
+        # module edited -> jobs expected to rerun (extend as stages land)
+        "src/arcbench/store.py": {},  # infrastructure: never reruns anything
+        "src/arcbench/runtime.py": {"fetch_checkpoint": 1},  # imported by every rule's job context
+    }
+    for module, expected in cases.items():
+        path = smoke.repo / module
+        original = path.read_text()
+        try:
+            path.write_text(original + "\n# an edit\n")
+            assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == expected, module
+        finally:
+            path.write_text(original)
+    assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
+
+
+SMOKE_TARGETS = ("all", CHECKPOINT)
+
+
+def test_bad_config_stops_before_any_job(tmp_path: Path) -> None:
+    wf = Workflow(repo=REPO, workdir=tmp_path, overlay={"seed": "zero", "treads": 2})
+    proc = wf.snakemake("-n", check=False)
+    assert proc.returncode != 0
+    output = proc.stdout + proc.stderr
+    assert "key 'seed': expected type integer, got 'zero'" in output
+    assert "unknown key(s) ['treads']" in output
+
+
+def test_checkpoint_with_wrong_hash_leaves_nothing(tmp_path: Path) -> None:
+    source, sha = make_checkpoint_source(tmp_path / "upstream")
+    wrong = "1" * 64
+    wf = Workflow(
+        repo=REPO,
+        workdir=tmp_path / "work",
+        overlay={"checkpoints": {"local_test": {"url": source.as_uri(), "sha256": wrong}}},
+    )
+    wf.workdir.mkdir()
+    proc = wf.snakemake(CHECKPOINT, check=False)
+    assert proc.returncode != 0
+    log = (wf.workdir / "logs/fetch_checkpoint/local_test.log").read_text()
+    assert f"expected {wrong}, got {sha}" in log
+    assert not (wf.workdir / CHECKPOINT).exists()
+    assert not list((wf.store / "objects").rglob("*")) if (wf.store / "objects").exists() else True
+
+
+def test_unpinned_checkpoint_is_refused_by_default(tmp_path: Path) -> None:
+    source, _ = make_checkpoint_source(tmp_path / "upstream")
+    wf = Workflow(
+        repo=REPO,
+        workdir=tmp_path / "work",
+        overlay={"checkpoints": {"local_test": {"url": source.as_uri(), "sha256": None}}},
+    )
+    wf.workdir.mkdir()
+    assert wf.snakemake(CHECKPOINT, check=False).returncode != 0
+    assert (
+        "has no pinned sha256" in (wf.workdir / "logs/fetch_checkpoint/local_test.log").read_text()
+    )
+    assert not (wf.workdir / "resources").exists() or not any(
+        (wf.workdir / "resources").rglob("*.pth")
+    )
+
+
+@pytest.mark.parametrize("tool", ["lint", "snakefmt"])
+def test_workflow_is_lint_and_format_clean(tool: str) -> None:
+    import subprocess
+    import sys
+
+    bin_dir = Path(sys.executable).parent
+    if tool == "lint":
+        cmd = [
+            str(bin_dir / "snakemake"),
+            "--lint",
+            "-s",
+            str(REPO / "Snakefile"),
+            "--directory",
+            str(REPO),
+        ]
+    else:
+        cmd = [
+            str(bin_dir / "snakefmt"),
+            "--check",
+            str(REPO / "Snakefile"),
+            str(REPO / "workflow" / "rules"),
+        ]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
