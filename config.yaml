@@ -13,6 +13,8 @@ store: .arcbench/store
 # Threads per heavy rule; part of every result (floating-point reductions depend on it).
 threads:
   fetch: 1
+  candidates: 1
+  costs: 2
 # Refuse to download a checkpoint without a pinned sha256 unless this is true; the computed hash
 # is then recorded in the run record and printed.
 allow_unpinned: false
@@ -40,3 +42,53 @@ checkpoints:
   dinov2_vits14:
     url: https://dl.fbaipublicfiles.com/dinov2/dinov2_vits14/dinov2_vits14_pretrain.pth
     sha256: null
+
+# Committed locks of the test split's anchors and candidates, per scale and env.
+locks: locks
+# Environment settings shared by every scale.
+envs:
+  horizon: 30 # env steps per candidate: 6 chunks x frameskip 5
+  grid_horizon: 30 # moves per grid candidate
+  grid_k: 4 # each maze cell split into k x k sub-cells
+  # An anchor is useful when max - min true cost over its candidates exceeds tau.
+  useful_tau:
+    pointmaze: 0.05
+    wall: 0.01
+    pusht: 0.01
+    metaworld: 0.005
+    umaze: 1
+    fourrooms: 1
+  families:
+    pointmaze: {expert: 2, straight_to_goal: 3, random_iid: 4, random_constant: 2, zero_action: 1}
+    wall: {expert: 2, straight_to_goal: 3, random_iid: 4, random_constant: 2, zero_action: 1}
+    pusht: {expert_replay: 4, noisy_heuristic: 8, random_iid: 8, random_constant: 6, workspace_cycle: 4, zero_action: 2}
+    metaworld: {expert: 4, noisy_heuristic: 8, random_iid: 8, sinusoidal_xyz: 6, random_constant: 4, zero_action: 2}
+    umaze: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
+    fourrooms: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
+# Counts per scale (never in code). Pools: per env and split, the pool seeds (disjoint across
+# splits) and anchors per seed. FourRooms pool seeds also pick the door layout.
+scales:
+  smoke:
+    pools:
+      pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
+      wall: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
+      pusht: {test: {seeds: [0], anchors: 3}}
+      metaworld: {test: {seeds: [0], anchors: 3}}
+      umaze: {test: {seeds: [0], anchors: 8}}
+      fourrooms: {test: {seeds: [0, 1], anchors: 4}}
+  default:
+    pools:
+      pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
+      wall: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
+      pusht: {test: {seeds: [0, 1], anchors: 100}}
+      metaworld: {test: {seeds: [0, 1], anchors: 100}}
+      umaze: {test: {seeds: [0], anchors: 128}}
+      fourrooms: {test: {seeds: [0, 1], anchors: 64}}
+  paper:
+    pools:
+      pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
+      wall: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
+      pusht: {test: {seeds: [0, 1, 2, 3, 4], anchors: 150}}
+      metaworld: {test: {seeds: [0, 1, 2, 3, 4], anchors: 150}}
+      umaze: {test: {seeds: [0], anchors: 256}}
+      fourrooms: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}

@@ -54,8 +54,11 @@ def run() -> list[tuple[str, str, float, float, str]]:
         for name, put in cases.items():
             raws, ours = [], []
             for i in range(REPEATS):
-                ours.append(_timed(lambda i=i: put(i)))
-                raws.append(_timed(lambda i=i: _raw_copy(src, root / f"raw-{name[:3]}-{i}.bin")))
+                ours.append(_timed(lambda i=i, put=put: put(i)))
+                raw_dest = root / f"raw-{len(rows)}-{i}.bin"
+                raws.append(_timed(lambda dest=raw_dest: _raw_copy(src, dest)))
             raw_s, our_s = statistics.median(raws), statistics.median(ours)
-            rows.append((name, "MB/s", mb / our_s, mb / raw_s, "vs read+sha256+write+fsync, median"))
+            rows.append(
+                (name, "MB/s", mb / our_s, mb / raw_s, "vs read+sha256+write+fsync, median")
+            )
     return rows

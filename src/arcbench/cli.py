@@ -80,6 +80,27 @@ def cmd_prov(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_lock_issue(args: argparse.Namespace) -> int:
+    from arcbench import locks
+    from arcbench.candidates import env_settings, make_pool, spec_from_config
+    from arcbench.config import load_config
+
+    repo = Path(__file__).resolve().parents[2]
+    config = load_config(
+        [args.config, *args.configfile], repo / "workflow" / "schemas" / "config.schema.yaml"
+    )
+    if args.scale:
+        config["scale"] = args.scale
+    spec = spec_from_config(config, args.env, locks.LOCKED_SPLIT)
+    anchors, candidates = make_pool(spec, config["seed"], env_settings(config))
+    path = locks.issue(
+        args.locks or config["locks"], config["scale"], args.env, anchors, candidates, args.reason
+    )
+    print(f"locked the {locks.LOCKED_SPLIT} split of {args.env} at scale {config['scale']}: {path}")
+    print(path.read_text())
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="arcbench", description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -116,6 +137,26 @@ def build_parser() -> argparse.ArgumentParser:
     fmt.add_argument("--json", action="store_true", help="the lineage tree as JSON")
     fmt.add_argument("--dot", action="store_true", help="the lineage graph as Graphviz")
     prov.set_defaults(func=cmd_prov)
+    lock = sub.add_parser("lock", help="locks on the held-out test split").add_subparsers(
+        dest="action", required=True
+    )
+    issue = lock.add_parser(
+        "issue", help="(re-)issue the lock of an env's test split, with a recorded reason"
+    )
+    issue.add_argument("--env", required=True)
+    issue.add_argument("--scale", help="default: the config's scale")
+    issue.add_argument(
+        "--reason", required=True, help="why the lock is issued or changed (recorded in the lock)"
+    )
+    issue.add_argument("--config", default="config.yaml")
+    issue.add_argument(
+        "--configfile",
+        action="append",
+        default=[],
+        help="overlay merged over --config (repeatable)",
+    )
+    issue.add_argument("--locks", help="lock folder (default: config `locks:`)")
+    issue.set_defaults(func=cmd_lock_issue)
     return parser
 
 

@@ -20,6 +20,26 @@ def load_yaml(path: str | Path) -> Any:
         return yaml.safe_load(handle)
 
 
+def deep_merge(base: dict[str, Any], overlay: dict[str, Any]) -> dict[str, Any]:
+    """`overlay` merged into a copy of `base`, recursively (as Snakemake merges --configfile)."""
+    merged = dict(base)
+    for key, value in overlay.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = deep_merge(merged[key], value)
+        else:
+            merged[key] = value
+    return merged
+
+
+def load_config(paths: list[str | Path], schema_path: str | Path) -> dict[str, Any]:
+    """config.yaml with overlays merged in order, validated."""
+    config: dict[str, Any] = {}
+    for path in paths:
+        config = deep_merge(config, load_yaml(path) or {})
+    validate(config, schema_path, source=" + ".join(str(p) for p in paths))
+    return config
+
+
 def validate(config: dict[str, Any], schema_path: str | Path, source: str = "config") -> None:
     """Raise `ConfigError` listing every violation of the schema, or return None."""
     schema = load_yaml(schema_path)

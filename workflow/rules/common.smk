@@ -9,6 +9,8 @@ REPO = Path(workflow.basedir)
 
 try:
     import arcbench
+    from arcbench.candidates import env_settings as pool_env_settings
+    from arcbench.candidates import spec_from_config
     from arcbench.config import validate as validate_config
     from arcbench.errors import ConfigError
     from arcbench.fingerprint import code_fingerprint
@@ -23,8 +25,14 @@ if Path(arcbench.__file__).resolve().parent != (REPO / "src" / "arcbench").resol
         f"{REPO / 'src' / 'arcbench'}; install it editable: `make venv` (or pip install -e {REPO})"
     )
 
+SCALE = config["scale"]
 try:
     validate_config(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
+    POOLS = {
+        (env, split): spec_from_config(config, env, split)
+        for env, splits in config["scales"][config["scale"]]["pools"].items()
+        for split in splits
+    }
 except ConfigError as err:
     raise WorkflowError(str(err))
 
@@ -43,6 +51,46 @@ def checkpoint_entry(wildcards):
     }
 
 
+def pool_spec(wildcards):
+    """The pool of one env x split at the configured scale, as plain params."""
+    return POOLS[(wildcards.env, wildcards.split)].as_params()
+
+
+def env_settings(wildcards):
+    """Simulator settings that change pools or costs."""
+    return pool_env_settings(config)
+
+
+def useful_tau(wildcards):
+    return config["envs"]["useful_tau"][wildcards.env]
+
+
+def lock_file(wildcards):
+    """The committed lock of the test split (a missing one is reported by the job)."""
+    if wildcards.split != "test":
+        return []
+    path = Path(config["locks"]) / SCALE / f"{wildcards.env}.json"
+    return [str(path)] if path.is_file() else []
+
+
+def lock_settings(wildcards):
+    return {"dir": config["locks"], "scale": SCALE}
+
+
+def pool_outputs():
+    """Every pool and its costs at the configured scale."""
+    return [
+        f"results/candidates/{env}/{split}/{name}.parquet"
+        for env, split in sorted(POOLS)
+        for name in ("anchors", "candidates", "costs")
+    ]
+
+
 def all_targets():
     """Every table and figure the workflow defines; stages add theirs as they land."""
-    return []
+    return pool_outputs()
+
+
+wildcard_constraints:
+    env="|".join(sorted({env for env, _ in POOLS})),
+    split="train|val|test",

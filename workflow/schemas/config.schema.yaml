@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales]
 properties:
   scale:
     description: which counts to use
@@ -25,9 +25,11 @@ properties:
     description: threads per heavy rule
     type: object
     additionalProperties: false
-    required: [fetch]
+    required: [fetch, candidates, costs]
     properties:
       fetch: {type: integer, minimum: 1}
+      candidates: {type: integer, minimum: 1}
+      costs: {type: integer, minimum: 1}
   allow_unpinned:
     description: allow downloading a checkpoint whose sha256 is null
     type: boolean
@@ -51,3 +53,59 @@ properties:
         url: {type: string, pattern: "^(https?|file)://.+"}
         sha256: {type: [string, "null"], pattern: "^[0-9a-f]{64}$"}
         size: {type: integer, minimum: 0}
+  locks:
+    description: folder of the committed test-split locks (locks/<scale>/<env>.json)
+    type: string
+    minLength: 1
+  envs:
+    type: object
+    additionalProperties: false
+    required: [horizon, grid_horizon, grid_k, useful_tau, families]
+    properties:
+      horizon: {type: integer, minimum: 1}
+      grid_horizon: {type: integer, minimum: 1}
+      grid_k: {type: integer, minimum: 1, maximum: 16}
+      useful_tau:
+        type: object
+        additionalProperties: false
+        propertyNames: {$ref: "#/$defs/env"}
+        patternProperties: {".*": {type: number, minimum: 0}}
+      families:
+        type: object
+        additionalProperties: false
+        propertyNames: {$ref: "#/$defs/env"}
+        patternProperties:
+          ".*":
+            type: object
+            minProperties: 1
+            additionalProperties: {type: integer, minimum: 1}
+  scales:
+    type: object
+    additionalProperties: false
+    required: [smoke, default, paper]
+    patternProperties:
+      ".*":
+        type: object
+        additionalProperties: false
+        required: [pools]
+        properties:
+          pools:
+            type: object
+            additionalProperties: false
+            propertyNames: {$ref: "#/$defs/env"}
+            patternProperties:
+              ".*":
+                type: object
+                additionalProperties: false
+                propertyNames: {enum: [train, val, test]}
+                patternProperties:
+                  ".*":
+                    type: object
+                    additionalProperties: false
+                    required: [seeds, anchors]
+                    properties:
+                      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+                      anchors: {type: integer, minimum: 1}
+$defs:
+  env:
+    enum: [pointmaze, wall, pusht, metaworld, umaze, fourrooms]

@@ -1,0 +1,1 @@
+"""Simulators behind one batch-first protocol (see `arcbench.envs.base.Env`)."""

@@ -1,0 +1,124 @@
+"""Position-level grids for the topology-stress audits (U-Maze, MiniGrid FourRooms).
+
+Each coarse cell is split into k x k sub-cells; the agent moves one sub-cell per step in one of
+four directions (or stays); a move into a wall or off the grid leaves it in place. The true cost
+is the breadth-first number of moves from the terminal sub-cell to the goal sub-cell, so it
+follows the maze's topology where Euclidean or Manhattan distance cuts through walls.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from arcbench.envs.base import Anchor, Env
+
+MOVES = np.array(
+    [[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=float
+)  # stay, up, down, left, right
+UNREACHABLE = np.iinfo(np.int64).max
+
+
+def refine(walls: np.ndarray, k: int) -> np.ndarray:
+    """Split every coarse cell into k x k sub-cells."""
+    return np.kron(walls.astype(np.uint8), np.ones((k, k), dtype=np.uint8)).astype(bool)
+
+
+def bfs_distances(free: np.ndarray, goal: tuple[int, int]) -> np.ndarray:
+    """Moves from every cell to `goal` over 4-connected free cells (UNREACHABLE elsewhere).
+
+    Level-synchronous BFS on whole arrays: one numpy dilation per distance level.
+    """
+    dist = np.full(free.shape, UNREACHABLE, dtype=np.int64)
+    frontier = np.zeros(free.shape, dtype=bool)
+    frontier[goal] = free[goal]
+    level = 0
+    while frontier.any():
+        dist[frontier] = level
+        grown = np.zeros_like(frontier)
+        grown[1:] |= frontier[:-1]
+        grown[:-1] |= frontier[1:]
+        grown[:, 1:] |= frontier[:, :-1]
+        grown[:, :-1] |= frontier[:, 1:]
+        frontier = grown & free & (dist == UNREACHABLE)
+        level += 1
+    return dist
+
+
+class GridEnv(Env):
+    """A coarse wall layout at sub-cell resolution. State = (row, col) of the sub-cell."""
+
+    state_dim = 2
+    action_dim = 2
+    proprio_dim = 2
+
+    def __init__(self, name: str, walls: np.ndarray, k: int) -> None:
+        self.name = name
+        self.k = k
+        self.coarse = walls
+        self.free = ~refine(walls, k)
+        self._dist_cache: dict[tuple[int, int], np.ndarray] = {}
+
+    def free_cells(self) -> np.ndarray:
+        """All free sub-cells as [M, 2] (row, col), in row-major order."""
+        return np.argwhere(self.free)
+
+    def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
+        """Start and goal uniform over free sub-cells, in different coarse cells, goal reachable."""
+        cells = self.free_cells()
+        while True:
+            start, goal = cells[rng.choice(len(cells), size=2, replace=False)]
+            if tuple(start // self.k) == tuple(goal // self.k):
+                continue
+            if self.distances(goal)[tuple(start)] != UNREACHABLE:
+                return Anchor(start=start.astype(float), goal=goal.astype(float))
+
+    def distances(self, goal: Iterable[float]) -> np.ndarray:
+        key = tuple(int(v) for v in goal)
+        if key not in self._dist_cache:
+            self._dist_cache[key] = bfs_distances(self.free, key)
+        return self._dist_cache[key]
+
+    def rollout(self, start_states: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """Actions are unit moves (drow, dcol) in env units; blocked moves stay put."""
+        states = np.empty((len(start_states), actions.shape[1] + 1, 2))
+        states[:, 0] = start_states
+        h, w = self.free.shape
+        for t in range(actions.shape[1]):
+            cur = states[:, t]
+            nxt = cur + actions[:, t]
+            r, c = nxt[:, 0].astype(int), nxt[:, 1].astype(int)
+            inside = (r >= 0) & (r < h) & (c >= 0) & (c < w)
+            ok = inside.copy()
+            ok[inside] = self.free[r[inside], c[inside]]
+            states[:, t + 1] = np.where(ok[:, None], nxt, cur)
+        return states
+
+    def render(self, states: np.ndarray, size: int) -> np.ndarray:
+        """Top-down: white free cells, grey walls, the agent's sub-cell red (nearest-neighbour)."""
+        h, w = self.free.shape
+        rows = (np.arange(size) * h // size)[:, None]
+        cols = (np.arange(size) * w // size)[None, :]
+        base = np.where(self.free[rows, cols][..., None], 255, 100).astype(np.uint8)
+        img = np.repeat(np.broadcast_to(base, (size, size, 1)), 3, axis=-1)
+        out = np.repeat(img[None], len(states), axis=0)
+        agent = (rows[None] == states[:, 0, None, None].astype(int)) & (
+            cols[None] == states[:, 1, None, None].astype(int)
+        )
+        out[agent] = (220, 30, 30)
+        return out
+
+    def proprio(self, states: np.ndarray) -> np.ndarray:
+        return states[:, :2].copy()
+
+    def true_cost(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        """Breadth-first moves from each terminal sub-cell to its goal sub-cell."""
+        costs = np.empty(len(terminal))
+        for i, (term, g) in enumerate(zip(terminal, goal, strict=True)):
+            costs[i] = self.distances(g)[int(term[0]), int(term[1])]
+        return costs
+
+    def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        """Reaching the goal's coarse cell."""
+        return np.all(terminal.astype(int) // self.k == goal.astype(int) // self.k, axis=1)

@@ -1,0 +1,45 @@
+# Stage: anchors and fixed candidate pools, and - as a separate artifact - their executed costs.
+
+
+rule candidate_pool:
+    input:
+        lock=lock_file,
+    output:
+        anchors="results/candidates/{env}/{split}/anchors.parquet",
+        candidates="results/candidates/{env}/{split}/candidates.parquet",
+    log:
+        "logs/candidate_pool/{env}/{split}.log",
+    benchmark:
+        "benchmarks/candidate_pool/{env}/{split}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["candidates"]
+    params:
+        code=fingerprint("candidate_pool.py"),
+        spec=pool_spec,
+        seed=config["seed"],
+        env_settings=env_settings,
+        lock=lock_settings,
+    script:
+        "../scripts/candidate_pool.py"
+
+
+rule candidate_costs:
+    input:
+        anchors="results/candidates/{env}/{split}/anchors.parquet",
+        candidates="results/candidates/{env}/{split}/candidates.parquet",
+    output:
+        "results/candidates/{env}/{split}/costs.parquet",
+    log:
+        "logs/candidate_costs/{env}/{split}.log",
+    benchmark:
+        "benchmarks/candidate_costs/{env}/{split}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["costs"]
+    params:
+        code=fingerprint("candidate_costs.py"),
+        env_settings=env_settings,
+        tau=useful_tau,
+    script:
+        "../scripts/candidate_costs.py"

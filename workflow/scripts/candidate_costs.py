@@ -1,0 +1,21 @@
+"""Execute every candidate of a pool in the simulator: terminal states, true costs, success."""
+
+from tqdm import tqdm
+
+from arcbench import tables
+from arcbench.envs.registry import env_factory
+from arcbench.execution import execute_pool
+from arcbench.provenance import job
+
+with job(snakemake) as j:
+    anchors = tables.read("anchors", snakemake.input.anchors)
+    candidates = tables.read("candidates", snakemake.input.candidates)
+    env_name = snakemake.wildcards.env
+    factory = env_factory(env_name, snakemake.params.env_settings)
+    with tqdm(
+        total=candidates.num_rows, desc=f"{env_name} candidates executed", mininterval=2.0
+    ) as bar:
+        costs = execute_pool(
+            factory, anchors, candidates, snakemake.params.tau, progress=bar.update
+        )
+    j.write_bytes(snakemake.output[0], costs)
