@@ -83,10 +83,14 @@ def _imported_modules(source: Path, module: str | None) -> set[str]:
     return found
 
 
-def imported_closure(script: str | os.PathLike[str]) -> list[str]:
-    """Every `arcbench` module the script imports, directly or through other modules, sorted."""
+def imported_closure(script: str | os.PathLike[str], *extra_modules: str) -> list[str]:
+    """Every `arcbench` module the script (and `extra_modules`) import, transitively, sorted.
+
+    `extra_modules` are modules a job loads by name at run time (its env's simulator, through
+    `arcbench.envs.registry`), which no import statement shows.
+    """
     seen: set[str] = set()
-    todo = sorted(_imported_modules(Path(script), None))
+    todo = sorted(_imported_modules(Path(script), None) | set(extra_modules))
     while todo:
         name = todo.pop()
         if name in seen:
@@ -99,11 +103,12 @@ def imported_closure(script: str | os.PathLike[str]) -> list[str]:
 
 
 @cache
-def code_fingerprint(script: str) -> str:
-    """SHA-256 over the script and the result-affecting modules it imports (see module docstring)."""
+def code_fingerprint(script: str, *extra_modules: str) -> str:
+    """SHA-256 over the script and the result-affecting modules it (and `extra_modules`) import,
+    transitively; see the module docstring for what is excluded."""
     digest = hashlib.sha256()
     digest.update(b"script\0" + Path(script).read_bytes())
-    for name in imported_closure(script):
+    for name in imported_closure(script, *extra_modules):
         if name in INFRASTRUCTURE:
             continue
         path = module_file(name)

@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 from conftest import REPO, Workflow, make_checkpoint_source, scheduled_jobs
 
+from arcbench.config import load_yaml
 from arcbench.store import sha256_file
 
 CHECKPOINT = "resources/checkpoints/local_test.pth"
@@ -59,12 +60,28 @@ def test_store_of_the_smoke_build_verifies(smoke: Workflow) -> None:
 
 
 def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
-    """Nothing reruns when nothing changed; an edit reruns exactly the rules that import it."""
+    """Nothing reruns when nothing changed; an edit reruns exactly the jobs whose code it is."""
     assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
+    pools = load_yaml(smoke.repo / "config.yaml")["scales"]["smoke"]["pools"]
+    n_pools = {env: len(splits) for env, splits in pools.items()}
+    total = sum(n_pools.values())
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
-        "src/arcbench/runtime.py": {"fetch_checkpoint": 1},  # imported by every rule's job context
+        "src/arcbench/execution.py": {"candidate_costs": total},  # the last stage so far only
+        "src/arcbench/envs/wall.py": {
+            "candidate_pool": n_pools["wall"],
+            "candidate_costs": n_pools["wall"],
+        },
+        "src/arcbench/envs/grids.py": {
+            "candidate_pool": 2,
+            "candidate_costs": 2,
+        },  # umaze, fourrooms
+        "src/arcbench/runtime.py": {
+            "fetch_checkpoint": 1,
+            "candidate_pool": total,
+            "candidate_costs": total,
+        },
     }
     for module, expected in cases.items():
         path = smoke.repo / module

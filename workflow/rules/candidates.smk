@@ -15,7 +15,7 @@ rule candidate_pool:
         "../envs/arcbench.yaml"
     threads: config["threads"]["candidates"]
     params:
-        code=fingerprint("candidate_pool.py"),
+        code=env_fingerprint("candidate_pool.py"),
         spec=pool_spec,
         seed=config["seed"],
         env_settings=env_settings,
@@ -38,7 +38,7 @@ rule candidate_costs:
         "../envs/arcbench.yaml"
     threads: config["threads"]["costs"]
     params:
-        code=fingerprint("candidate_costs.py"),
+        code=env_fingerprint("candidate_costs.py"),
         env_settings=env_settings,
         tau=useful_tau,
     script:

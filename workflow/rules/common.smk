@@ -12,6 +12,7 @@ try:
     from arcbench.candidates import env_settings as pool_env_settings
     from arcbench.candidates import spec_from_config
     from arcbench.config import validate as validate_config
+    from arcbench.envs.registry import ENV_MODULES
     from arcbench.errors import ConfigError
     from arcbench.fingerprint import code_fingerprint
 except ImportError as err:
@@ -26,6 +27,12 @@ if Path(arcbench.__file__).resolve().parent != (REPO / "src" / "arcbench").resol
     )
 
 SCALE = config["scale"]
+# A relative lock folder is the checkout's (committed locks), whatever the working directory.
+LOCKS = (
+    Path(config["locks"])
+    if Path(config["locks"]).is_absolute()
+    else REPO / config["locks"]
+)
 try:
     validate_config(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
     POOLS = {
@@ -40,6 +47,18 @@ except ConfigError as err:
 def fingerprint(script):
     """Code fingerprint of a workflow script (see arcbench.fingerprint)."""
     return code_fingerprint(str(REPO / "workflow" / "scripts" / script))
+
+
+def env_fingerprint(script):
+    """Per-env code fingerprint: the script's imports plus the simulator module of {env}, so an
+    edit to one simulator reruns that env's jobs only."""
+
+    def code(wildcards):
+        return code_fingerprint(
+            str(REPO / "workflow" / "scripts" / script), ENV_MODULES[wildcards.env]
+        )
+
+    return code
 
 
 def checkpoint_entry(wildcards):
@@ -69,12 +88,12 @@ def lock_file(wildcards):
     """The committed lock of the test split (a missing one is reported by the job)."""
     if wildcards.split != "test":
         return []
-    path = Path(config["locks"]) / SCALE / f"{wildcards.env}.json"
+    path = LOCKS / SCALE / f"{wildcards.env}.json"
     return [str(path)] if path.is_file() else []
 
 
 def lock_settings(wildcards):
-    return {"dir": config["locks"], "scale": SCALE}
+    return {"dir": str(LOCKS), "scale": SCALE}
 
 
 def pool_outputs():

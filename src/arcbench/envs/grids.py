@@ -12,38 +12,18 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from arcbench import families
 from arcbench.envs.base import Anchor, Env
+from arcbench.envs.layouts import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
 
 MOVES = np.array(
     [[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=float
 )  # stay, up, down, left, right
-UNREACHABLE = np.iinfo(np.int64).max
 
 
 def refine(walls: np.ndarray, k: int) -> np.ndarray:
     """Split every coarse cell into k x k sub-cells."""
     return np.kron(walls.astype(np.uint8), np.ones((k, k), dtype=np.uint8)).astype(bool)
-
-
-def bfs_distances(free: np.ndarray, goal: tuple[int, int]) -> np.ndarray:
-    """Moves from every cell to `goal` over 4-connected free cells (UNREACHABLE elsewhere).
-
-    Level-synchronous BFS on whole arrays: one numpy dilation per distance level.
-    """
-    dist = np.full(free.shape, UNREACHABLE, dtype=np.int64)
-    frontier = np.zeros(free.shape, dtype=bool)
-    frontier[goal] = free[goal]
-    level = 0
-    while frontier.any():
-        dist[frontier] = level
-        grown = np.zeros_like(frontier)
-        grown[1:] |= frontier[:-1]
-        grown[:-1] |= frontier[1:]
-        grown[:, 1:] |= frontier[:, :-1]
-        grown[:, :-1] |= frontier[:, 1:]
-        frontier = grown & free & (dist == UNREACHABLE)
-        level += 1
-    return dist
 
 
 class GridEnv(Env):
@@ -122,3 +102,75 @@ class GridEnv(Env):
     def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """Reaching the goal's coarse cell."""
         return np.all(terminal.astype(int) // self.k == goal.astype(int) // self.k, axis=1)
+
+
+# -- candidate families (unit moves) ------------------------------------------------------------
+def bfs_prefix(
+    env: Env, anchor: Anchor, rng: np.random.Generator, n: int, horizon: int
+) -> np.ndarray:
+    """The first moves of shortest paths to the goal (two tie-breaking orders), then stay."""
+    assert isinstance(env, GridEnv)
+    dist = env.distances(anchor.goal)
+    orders = [MOVES[1:], MOVES[1:][::-1]]
+    out = np.zeros((n, horizon, 2))
+    for i in range(n):
+        pos = anchor.start.astype(int)
+        for t in range(horizon):
+            if dist[tuple(pos)] == 0:
+                break
+            options = [m for m in orders[i % 2].astype(int) if _free(env, pos + m)]
+            best = min(options, key=lambda m: dist[tuple(pos + m)])
+            out[i, t] = best
+            pos = pos + best
+    return out
+
+
+def _free(env: GridEnv, cell: np.ndarray) -> bool:
+    h, w = env.free.shape
+    return 0 <= cell[0] < h and 0 <= cell[1] < w and bool(env.free[tuple(cell)])
+
+
+def straight_line(
+    env: Env, anchor: Anchor, rng: np.random.Generator, n: int, horizon: int
+) -> np.ndarray:
+    """Moves that close the row/column gap ignoring walls: rows first, columns first, alternating."""
+    d = (anchor.goal - anchor.start).astype(int)
+    row_moves = [np.array([np.sign(d[0]), 0])] * abs(d[0])
+    col_moves = [np.array([0, np.sign(d[1])])] * abs(d[1])
+    alternating = [m for pair in zip(row_moves, col_moves, strict=False) for m in pair]
+    alternating += row_moves[len(col_moves) :] + col_moves[len(row_moves) :]
+    plans = [row_moves + col_moves, col_moves + row_moves, alternating]
+    out = np.zeros((n, horizon, 2))
+    for i in range(n):
+        plan = plans[i % 3][:horizon]
+        if plan:
+            out[i, : len(plan)] = plan
+    return out
+
+
+def random_walk(
+    env: Env, anchor: Anchor, rng: np.random.Generator, n: int, horizon: int
+) -> np.ndarray:
+    return MOVES[1:][rng.integers(0, 4, size=(n, horizon))]
+
+
+def random_constant_move(
+    env: Env, anchor: Anchor, rng: np.random.Generator, n: int, horizon: int
+) -> np.ndarray:
+    return np.repeat(MOVES[1:][rng.integers(0, 4, size=(n, 1))], horizon, axis=1)
+
+
+FAMILIES = {
+    "bfs_prefix": bfs_prefix,
+    "straight_line": straight_line,
+    "random_walk": random_walk,
+    "stay": families.zero_action,
+    "random_constant": random_constant_move,
+}
+
+
+def make(settings: dict, pool_seed: int) -> GridEnv:
+    """U-Maze is fixed; a FourRooms pool seed is also its door seed."""
+    name = settings["env"]
+    walls = parse_layout(U_MAZE) if name == "umaze" else four_rooms(pool_seed)
+    return GridEnv(name, walls, int(settings["grid_k"]))

@@ -10,6 +10,8 @@ import os
 
 import numpy as np
 
+UNREACHABLE = np.iinfo(np.int64).max
+
 U_MAZE = "#####\\#GOO#\\###O#\\#OOO#\\#####"
 
 
@@ -39,3 +41,24 @@ def four_rooms(seed: int) -> np.ndarray:
             walls[y, x] = cell is not None and cell.type == "wall"
     env.close()
     return walls
+
+
+def bfs_distances(free: np.ndarray, goal: tuple[int, int]) -> np.ndarray:
+    """Moves from every cell to `goal` over 4-connected free cells (UNREACHABLE elsewhere).
+
+    Level-synchronous BFS on whole arrays: one numpy dilation per distance level.
+    """
+    dist = np.full(free.shape, UNREACHABLE, dtype=np.int64)
+    frontier = np.zeros(free.shape, dtype=bool)
+    frontier[goal] = free[goal]
+    level = 0
+    while frontier.any():
+        dist[frontier] = level
+        grown = np.zeros_like(frontier)
+        grown[1:] |= frontier[:-1]
+        grown[:-1] |= frontier[1:]
+        grown[:, 1:] |= frontier[:, :-1]
+        grown[:, :-1] |= frontier[:, 1:]
+        frontier = grown & free & (dist == UNREACHABLE)
+        level += 1
+    return dist

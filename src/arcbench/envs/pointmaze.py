@@ -20,8 +20,9 @@ import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
+from arcbench import families
 from arcbench.envs.base import Anchor, Env
-from arcbench.envs.layouts import U_MAZE, parse_layout
+from arcbench.envs.layouts import U_MAZE, bfs_distances, parse_layout
 
 SUBSTEPS = 5
 VEL_CLIP = 5.0
@@ -171,3 +172,48 @@ class PointMazeEnv(Env):
 
     def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         return np.linalg.norm(terminal[:, :2] - goal[:, :2], axis=1) < SUCCESS_DIST
+
+
+# -- candidate families -------------------------------------------------------------------------
+def pointmaze_expert(
+    env: Env, anchor: Anchor, rng: np.random.Generator, n: int, horizon: int
+) -> np.ndarray:
+    """A velocity-tracking controller along the breadth-first cell path to the goal."""
+    free = ~parse_layout(U_MAZE)
+    cell = lambda xy: (int(np.rint(xy[0] + 0.2)), int(np.rint(xy[1] + 0.2)))  # noqa: E731  qpos -> cell
+    dist = bfs_distances(free, cell(anchor.goal))
+    path = [cell(anchor.start)]
+    while dist[path[-1]] > 0:
+        r, c = path[-1]
+        path.append(
+            min(
+                ((r + dr, c + dc) for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1))),
+                key=lambda p: dist[p],
+            )
+        )
+    waypoints = np.array([[r - 0.2, c - 0.2] for r, c in path[1:-1]] + [list(anchor.goal[:2])])
+    vmax = np.resize(np.array([4.0, 2.5]), n)
+
+    def act(states: np.ndarray, target: np.ndarray, gains: np.ndarray) -> np.ndarray:
+        desired = 4.0 * (target - states[:, :2])
+        speed = np.linalg.norm(desired, axis=1, keepdims=True)
+        desired *= np.minimum(1.0, gains[:, None] / np.maximum(speed, 1e-12))
+        return np.clip(0.5 * (desired - states[:, 2:4]), -1.0, 1.0)
+
+    start = np.repeat(anchor.start[None], n, axis=0)
+    return families.closed_loop(
+        env, start, horizon, families.waypoint_policy(waypoints, vmax, 0.3, act)
+    )
+
+
+FAMILIES = {
+    "expert": pointmaze_expert,
+    "straight_to_goal": families.straight_to_goal((1.0, 0.5, 0.25)),
+    "random_iid": families.uniform(-1.0, 1.0),
+    "random_constant": families.constant(families.uniform(-1.0, 1.0)),
+    "zero_action": families.zero_action,
+}
+
+
+def make(settings: dict, pool_seed: int) -> PointMazeEnv:
+    return PointMazeEnv()

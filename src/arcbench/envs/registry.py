@@ -1,41 +1,39 @@
-"""Construct an environment by name; simulator packages are imported only when needed."""
+"""Environments by name. Each env's simulator code lives in one module (with its candidate
+families and a `make(settings, pool_seed)` constructor), imported only when that env is used.
+
+`ENV_MODULES` is also what the code fingerprint of a per-env job adds to its script's imports,
+so an edit to one simulator reruns that env's jobs only.
+"""
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
+from types import ModuleType
 from typing import Any
 
 from arcbench.envs.base import Env
 from arcbench.errors import ConfigError
 
-ENV_NAMES = ("pointmaze", "wall", "pusht", "metaworld", "umaze", "fourrooms")
+ENV_MODULES = {
+    "pointmaze": "arcbench.envs.pointmaze",
+    "wall": "arcbench.envs.wall",
+    "pusht": "arcbench.envs.pusht",
+    "metaworld": "arcbench.envs.metaworld",
+    "umaze": "arcbench.envs.grids",
+    "fourrooms": "arcbench.envs.grids",
+}
+
+
+def env_module(name: str) -> ModuleType:
+    if name not in ENV_MODULES:
+        raise ConfigError(f"unknown env '{name}'; expected one of {list(ENV_MODULES)}")
+    return importlib.import_module(ENV_MODULES[name])
 
 
 def make_env(name: str, settings: dict[str, Any], pool_seed: int = 0) -> Env:
     """The env `name`; `pool_seed` picks the FourRooms door layout (other envs ignore it)."""
-    if name == "wall":
-        from arcbench.envs.wall import WallEnv
-
-        return WallEnv()
-    if name == "pointmaze":
-        from arcbench.envs.pointmaze import PointMazeEnv
-
-        return PointMazeEnv()
-    if name in ("umaze", "fourrooms"):
-        from arcbench.envs.grids import GridEnv
-        from arcbench.envs.layouts import U_MAZE, four_rooms, parse_layout
-
-        walls = parse_layout(U_MAZE) if name == "umaze" else four_rooms(pool_seed)
-        return GridEnv(name, walls, int(settings["grid_k"]))
-    if name == "pusht":
-        from arcbench.envs.pusht import PushTEnv
-
-        return PushTEnv()
-    if name == "metaworld":
-        from arcbench.envs.metaworld import MetaWorldEnv
-
-        return MetaWorldEnv(render_size=int(settings.get("image_size", 64)))
-    raise ConfigError(f"unknown env '{name}'; expected one of {list(ENV_NAMES)}")
+    return env_module(name).make({**settings, "env": name}, pool_seed)
 
 
 def env_factory(name: str, settings: dict[str, Any]) -> Callable[[int], Env]:

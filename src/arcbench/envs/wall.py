@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from arcbench import families
 from arcbench.envs.base import Anchor, Env, resize_bilinear
 
 IMG = 65
@@ -157,3 +158,42 @@ class WallEnv(Env):
 
     def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         return np.linalg.norm(terminal[:, :2] - goal[:, :2], axis=1) < SUCCESS_PX
+
+
+# -- candidate families -------------------------------------------------------------------------
+def wall_expert(
+    env: Env, anchor: Anchor, rng: np.random.Generator, n: int, horizon: int
+) -> np.ndarray:
+    """Through the door: to the door mouth on the start side, across, then to the goal."""
+    side = -1.0 if anchor.start[0] < WALL_X else 1.0
+    waypoints = np.array(
+        [
+            [WALL_X + side * (HALF_WIDTH + 2.0), DOOR_Y],
+            [WALL_X - side * (HALF_WIDTH + 2.0), DOOR_Y],
+            list(anchor.goal[:2]),
+        ]
+    )
+    max_norm = np.resize(np.array([1.0, 0.75]), n)
+
+    def act(states: np.ndarray, target: np.ndarray, gains: np.ndarray) -> np.ndarray:
+        step = (target - states[:, :2]) / 2.0  # the env moves by 2 * action
+        norm = np.linalg.norm(step, axis=1, keepdims=True)
+        return step * np.minimum(1.0, gains[:, None] / np.maximum(norm, 1e-12))
+
+    start = np.repeat(anchor.start[None], n, axis=0)
+    return families.closed_loop(
+        env, start, horizon, families.waypoint_policy(waypoints, max_norm, 1.0, act)
+    )
+
+
+FAMILIES = {
+    "expert": wall_expert,
+    "straight_to_goal": families.straight_to_goal((1.0, 0.6, 0.3)),
+    "random_iid": families.normal(0.45),
+    "random_constant": families.constant(families.normal(0.45)),
+    "zero_action": families.zero_action,
+}
+
+
+def make(settings: dict, pool_seed: int) -> WallEnv:
+    return WallEnv()
