@@ -4,12 +4,13 @@ MetaWorld's own `get_env_state`/`set_env_state` copy only qpos and qvel and miss
 that drives the hand (replays diverge). The state vector here is instead MuJoCo's
 `mjSTATE_INTEGRATION` state (restored with `mj_setState`, no `mj_forward` after) plus the Python
 attributes the next step reads: `curr_path_length`, `_prev_obs` (the observation stacks the
-previous frame), `_last_stable_obs`, and the task's `_target_pos`:
+previous frame), `_last_stable_obs`, and the task's `_target_pos`; then, derived but recorded so
+costs and success need no simulator, the tcp centre after the step's own `mj_forward`:
 
-    [integration (n_int) | curr_path_length (1) | _prev_obs (18) | _last_stable_obs (39) | target (3)]
+    [integration (n_int) | curr_path_length | _prev_obs (18) | _last_stable_obs (39) | target (3) | tcp (3)]
 
-`_last_stable_obs` holds the tcp centre (first 3 values) after the step's own `mj_forward`, so
-the true cost and MetaWorld's success flag are read off the state vector.
+(The observation's first three values are the hand body, 4.5 cm above the tcp centre that
+MetaWorld's reward and success flag use.)
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ TASK = "reach-wall-v3"
 SUCCESS_DIST = 0.05
 CAMERA = "corner2"
 CAMERA_POS = (0.75, 0.075, 0.7)  # the reference overrides corner2's position
-PREV_OBS, OBS, TARGET = 18, 39, 3
+PREV_OBS, OBS, TARGET, TCP = 18, 39, 3, 3
 MAX_PREFIX = 20  # random steps before an anchor, so starts are not all the reset pose
 
 
@@ -52,19 +53,20 @@ class MetaWorldEnv(Env):
         self.model, self.data = self.env.model, self.env.data
         self.spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self.n_int = mujoco.mj_stateSize(self.model, self.spec)
-        self.state_dim = self.n_int + 1 + PREV_OBS + OBS + TARGET
+        self.state_dim = self.n_int + 1 + PREV_OBS + OBS + TARGET + TCP
         self._goal_site = self.model.site("goal").id
         self._renderer: mujoco.Renderer | None = None
         self._render_size = render_size
 
     # -- state vector ---------------------------------------------------------------------------
     def get_state(self) -> np.ndarray:
+        """The state vector; valid after a reset or a step (both end with `mj_forward`)."""
         integ = np.empty(self.n_int)
         mujoco.mj_getState(self.model, self.data, integ, self.spec)
         env = self.env
         stable = env._last_stable_obs if env._last_stable_obs is not None else np.zeros(OBS)
         return np.concatenate(
-            [integ, [env.curr_path_length], env._prev_obs, stable, env._target_pos]
+            [integ, [env.curr_path_length], env._prev_obs, stable, env._target_pos, env.tcp_center]
         )
 
     def set_state(self, state: np.ndarray) -> None:
@@ -74,7 +76,7 @@ class MetaWorldEnv(Env):
         env.curr_path_length = int(state[n])
         env._prev_obs = state[n + 1 : n + 1 + PREV_OBS].copy()
         env._last_stable_obs = state[n + 1 + PREV_OBS : n + 1 + PREV_OBS + OBS].copy()
-        env._target_pos = state[-TARGET:].copy()
+        env._target_pos = self.target(state[None])[0].copy()
         self.model.site_pos[self._goal_site] = env._target_pos
 
     def _obs(self, state: np.ndarray) -> np.ndarray:
@@ -82,12 +84,12 @@ class MetaWorldEnv(Env):
         return state[n : n + OBS]
 
     def tcp(self, states: np.ndarray) -> np.ndarray:
-        """Tcp centre [N, 3] as the step's observation reports it."""
-        n = self.n_int + 1 + PREV_OBS
-        return states[:, n : n + 3]
+        """Tcp centre [N, 3] after each state's step."""
+        return states[:, -TCP:]
 
     def target(self, states: np.ndarray) -> np.ndarray:
-        return states[:, -TARGET:]
+        """The task's target position [N, 3]."""
+        return states[:, -TCP - TARGET : -TCP]
 
     # -- protocol -------------------------------------------------------------------------------
     def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
@@ -151,7 +153,7 @@ class MetaWorldEnv(Env):
         images = np.empty((len(states), size, size, 3), dtype=np.uint8)
         for i, state in enumerate(states):
             mujoco.mj_setState(self.model, scratch, state[: self.n_int], self.spec)
-            self.model.site_pos[self._goal_site] = state[-TARGET:]
+            self.model.site_pos[self._goal_site] = self.target(state[None])[0]
             mujoco.mj_forward(self.model, scratch)
             self._renderer.update_scene(scratch, camera=CAMERA)
             images[i] = self._renderer.render()[
@@ -165,7 +167,7 @@ class MetaWorldEnv(Env):
             self._renderer = None
 
     def proprio(self, states: np.ndarray) -> np.ndarray:
-        """obs[:4]: tcp centre and gripper opening, as the reference's proprio."""
+        """obs[:4]: hand position and gripper opening, as the reference's proprio."""
         n = self.n_int + 1 + PREV_OBS
         return states[:, n : n + 4].copy()
 
