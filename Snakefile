@@ -7,6 +7,7 @@ configfile: workflow.source_path("config.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/checkpoints.smk"
+include: "workflow/rules/datasets.smk"
 include: "workflow/rules/candidates.smk"
 
 

@@ -13,6 +13,7 @@ store: .arcbench/store
 # Threads per heavy rule; part of every result (floating-point reductions depend on it).
 threads:
   fetch: 1
+  datasets: 1
   candidates: 1
   costs: 2
 # Refuse to download a checkpoint without a pinned sha256 unless this is true; the computed hash
@@ -50,6 +51,7 @@ envs:
   horizon: 30 # env steps per candidate: 6 chunks x frameskip 5
   grid_horizon: 30 # moves per grid candidate
   grid_k: 4 # each maze cell split into k x k sub-cells
+  image_size: 64 # observation size of datasets and local models (the official models use 224)
   # An anchor is useful when max - min true cost over its candidates exceeds tau.
   useful_tau:
     pointmaze: 0.05
@@ -76,6 +78,11 @@ scales:
       metaworld: {test: {seeds: [0], anchors: 3}}
       umaze: {test: {seeds: [0], anchors: 8}}
       fourrooms: {test: {seeds: [0, 1], anchors: 4}}
+    datasets: # trajectories x env steps per env (images every frameskip-th step)
+      pointmaze: {trajectories: 8, length: 30}
+      wall: {trajectories: 8, length: 30}
+      pusht: {trajectories: 8, length: 30}
+      metaworld: {trajectories: 8, length: 30}
   default:
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -84,6 +91,11 @@ scales:
       metaworld: {test: {seeds: [0, 1], anchors: 100}}
       umaze: {test: {seeds: [0], anchors: 128}}
       fourrooms: {test: {seeds: [0, 1], anchors: 64}}
+    datasets:
+      pointmaze: {trajectories: 400, length: 50}
+      wall: {trajectories: 400, length: 50}
+      pusht: {trajectories: 400, length: 50}
+      metaworld: {trajectories: 300, length: 50}
   paper:
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
@@ -92,3 +104,8 @@ scales:
       metaworld: {test: {seeds: [0, 1, 2, 3, 4], anchors: 150}}
       umaze: {test: {seeds: [0], anchors: 256}}
       fourrooms: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
+    datasets:
+      pointmaze: {trajectories: 2000, length: 100}
+      wall: {trajectories: 1920, length: 50}
+      pusht: {trajectories: 2000, length: 100}
+      metaworld: {trajectories: 1000, length: 100}

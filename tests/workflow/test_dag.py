@@ -10,7 +10,7 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import REPO, Workflow, make_checkpoint_source, scheduled_jobs
+from conftest import REPO, Workflow, copy_repo, make_checkpoint_source, scheduled_jobs
 
 from arcbench.config import load_yaml
 from arcbench.store import sha256_file
@@ -69,7 +69,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
         "src/arcbench/execution.py": {"candidate_costs": total},  # the last stage so far only
+        "src/arcbench/datasets.py": {"dataset": 4},
         "src/arcbench/envs/wall.py": {
+            "dataset": 1,
             "candidate_pool": n_pools["wall"],
             "candidate_costs": n_pools["wall"],
         },
@@ -79,6 +81,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         },  # umaze, fourrooms
         "src/arcbench/runtime.py": {
             "fetch_checkpoint": 1,
+            "dataset": 4,
             "candidate_pool": total,
             "candidate_costs": total,
         },
@@ -164,3 +167,46 @@ def test_workflow_is_lint_and_format_clean(tool: str) -> None:
         ]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_changed_test_split_fails_against_its_lock(tmp_path: Path) -> None:
+    """A pool that no longer matches its committed lock stops the build, naming both hashes."""
+    import json
+
+    repo = copy_repo(tmp_path / "repo")
+    lock_path = repo / "locks" / "smoke" / "wall.json"
+    lock = json.loads(lock_path.read_text())
+    lock["anchors_sha256"] = "0" * 64
+    lock_path.write_text(json.dumps(lock))
+    wf = Workflow(repo=repo, workdir=tmp_path / "work", overlay={"scale": "smoke"})
+    wf.workdir.mkdir()
+    proc = wf.snakemake("results/candidates/wall/test/anchors.parquet", check=False)
+    assert proc.returncode != 0
+    log = (wf.workdir / "logs/candidate_pool/wall/test.log").read_text()
+    assert "the locked 'test' split of wall (scale smoke) would change" in log
+    assert "0" * 64 in log
+    assert not (wf.workdir / "results/candidates/wall/test/anchors.parquet").exists()
+
+
+def test_rebuild_gives_byte_identical_artifacts(smoke: Workflow, tmp_path: Path) -> None:
+    """Same config and seed in a fresh working directory: the same bytes."""
+    targets = [
+        "results/candidates/wall/test/costs.parquet",
+        "results/candidates/pusht/test/costs.parquet",
+        "results/candidates/metaworld/test/costs.parquet",
+        "results/datasets/pointmaze/data.npz",
+    ]
+    wf = Workflow(repo=smoke.repo, workdir=tmp_path / "again", overlay=smoke.overlay)
+    wf.workdir.mkdir()
+    wf.snakemake(*targets)
+    produced = {
+        *targets,
+        *(
+            t.replace("costs", n)
+            for t in targets
+            if "costs" in t
+            for n in ("anchors", "candidates")
+        ),
+    }
+    for path in sorted(produced):
+        assert sha256_file(wf.workdir / path) == sha256_file(smoke.workdir / path), path

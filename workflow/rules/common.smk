@@ -96,6 +96,20 @@ def lock_settings(wildcards):
     return {"dir": str(LOCKS), "scale": SCALE}
 
 
+def dataset_spec(wildcards):
+    """Size of one env's offline dataset at the configured scale."""
+    entry = config["scales"][SCALE]["datasets"][wildcards.env]
+    return {"env": wildcards.env, "image_size": config["envs"]["image_size"], **entry}
+
+
+def dataset_outputs():
+    return [
+        f"results/datasets/{env}/{name}"
+        for env in sorted(config["scales"][SCALE]["datasets"])
+        for name in ("data.npz", "stats.json")
+    ]
+
+
 def pool_outputs():
     """Every pool and its costs at the configured scale."""
     return [
@@ -107,7 +121,7 @@ def pool_outputs():
 
 def all_targets():
     """Every table and figure the workflow defines; stages add theirs as they land."""
-    return pool_outputs()
+    return dataset_outputs() + pool_outputs()
 
 
 wildcard_constraints:

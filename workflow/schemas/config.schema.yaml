@@ -25,9 +25,10 @@ properties:
     description: threads per heavy rule
     type: object
     additionalProperties: false
-    required: [fetch, candidates, costs]
+    required: [fetch, datasets, candidates, costs]
     properties:
       fetch: {type: integer, minimum: 1}
+      datasets: {type: integer, minimum: 1}
       candidates: {type: integer, minimum: 1}
       costs: {type: integer, minimum: 1}
   allow_unpinned:
@@ -60,8 +61,9 @@ properties:
   envs:
     type: object
     additionalProperties: false
-    required: [horizon, grid_horizon, grid_k, useful_tau, families]
+    required: [horizon, grid_horizon, grid_k, image_size, useful_tau, families]
     properties:
+      image_size: {type: integer, minimum: 16, maximum: 512}
       horizon: {type: integer, minimum: 1}
       grid_horizon: {type: integer, minimum: 1}
       grid_k: {type: integer, minimum: 1, maximum: 16}
@@ -87,8 +89,20 @@ properties:
       ".*":
         type: object
         additionalProperties: false
-        required: [pools]
+        required: [pools, datasets]
         properties:
+          datasets:
+            type: object
+            additionalProperties: false
+            propertyNames: {enum: [pointmaze, wall, pusht, metaworld]}
+            patternProperties:
+              ".*":
+                type: object
+                additionalProperties: false
+                required: [trajectories, length]
+                properties:
+                  trajectories: {type: integer, minimum: 1}
+                  length: {type: integer, minimum: 5, multipleOf: 5}
           pools:
             type: object
             additionalProperties: false

@@ -235,3 +235,12 @@ FAMILIES = {
 
 def make(settings: dict, pool_seed: int) -> MetaWorldEnv:
     return MetaWorldEnv()
+
+
+# -- offline data collection --------------------------------------------------------------------
+def collect(
+    env: Env, rng: np.random.Generator, n: int, length: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The scripted expert with action noise 0.3 from random task starts."""
+    starts = np.stack([env.sample_anchor(rng, "train").start for _ in range(n)])
+    return starts, np.stack([_as_mw(env).expert(s, length, rng, noise=0.3) for s in starts])

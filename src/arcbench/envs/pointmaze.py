@@ -217,3 +217,12 @@ FAMILIES = {
 
 def make(settings: dict, pool_seed: int) -> PointMazeEnv:
     return PointMazeEnv()
+
+
+# -- offline data collection --------------------------------------------------------------------
+def collect(
+    env: Env, rng: np.random.Generator, n: int, length: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Starts anywhere in the U (with the official velocity range); uniform random actions."""
+    starts = np.stack([env.sample_anchor(rng, "train").start for _ in range(n)])
+    return starts, rng.uniform(-1.0, 1.0, size=(n, length, env.action_dim))

@@ -287,3 +287,12 @@ def _draw(state: np.ndarray, size: int, supersample: int = 2) -> np.ndarray:
     paint(d <= AGENT_RADIUS - 4, tuple(min(255, int(c * 1.2)) for c in COLORS["agent"]))
     down = img.reshape(size, supersample, size, supersample, 3).mean(axis=(1, 3))
     return np.clip(np.rint(down), 0, 255).astype(np.uint8)
+
+
+# -- offline data collection --------------------------------------------------------------------
+def collect(
+    env: Env, rng: np.random.Generator, n: int, length: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The scripted pusher with noise 0.1 from random starts."""
+    starts = np.stack([env.sample_anchor(rng, "train").start for _ in range(n)])
+    return starts, np.stack([scripted_pusher(s, length, rng, noise=0.1) for s in starts])

@@ -13,6 +13,7 @@ where the reference's slope form divides by zero and yields NaN coordinates.
 from __future__ import annotations
 
 import numpy as np
+from scipy import stats as sstats
 
 from arcbench import families
 from arcbench.envs.base import Anchor, Env, resize_bilinear
@@ -197,3 +198,32 @@ FAMILIES = {
 
 def make(settings: dict, pool_seed: int) -> WallEnv:
     return WallEnv()
+
+
+# -- offline data collection --------------------------------------------------------------------
+def collect(
+    env: Env, rng: np.random.Generator, n: int, length: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Correlated random walks (heading += von-Mises(0, 1/0.2) per step, step length
+    truncated-N(1, 0.4) on [0.2, 1.8] px); a quarter start at the door heading through it."""
+    left = rng.random(n) < 0.5  # in a room, never inside the wall band
+    xs = np.where(
+        left,
+        rng.uniform(7.4, LEFT_FACE - 2 * DOT_STD, n),
+        rng.uniform(RIGHT_FACE + 2 * DOT_STD, 56.6, n),
+    )
+    starts = np.column_stack([xs, rng.uniform(7.4, 56.6, n)])
+    heading = rng.uniform(0, 2 * np.pi, n)
+    crossing = rng.random(n) < 0.25
+    side = rng.choice([-1.0, 1.0], size=n)
+    starts[crossing, 0] = 32.0 + side[crossing] * rng.uniform(5.0, 12.0, crossing.sum())
+    starts[crossing, 1] = rng.uniform(27.0, 33.0, crossing.sum())
+    heading[crossing] = np.where(side[crossing] > 0, np.pi, 0.0)
+    turns = rng.vonmises(0.0, 1 / 0.2, size=(n, length))
+    turns[crossing] *= 0.2  # keep door crossers on course
+    angles = heading[:, None] + np.cumsum(turns, axis=1)
+    steps = sstats.truncnorm.rvs(-2.0, 2.0, loc=1.0, scale=0.4, size=(n, length), random_state=rng)
+    actions = (
+        np.stack([np.cos(angles), np.sin(angles)], axis=-1) * (steps / 2.0)[..., None]
+    )  # env moves 2 * a
+    return starts, actions

@@ -1,0 +1,22 @@
+# Stage: offline datasets (trajectories with images, states, proprio, actions) and their
+# normalisation statistics, collected in the real simulators.
+
+
+rule dataset:
+    output:
+        data="results/datasets/{env}/data.npz",
+        stats="results/datasets/{env}/stats.json",
+    log:
+        "logs/dataset/{env}.log",
+    benchmark:
+        "benchmarks/dataset/{env}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["datasets"]
+    params:
+        code=env_fingerprint("dataset.py"),
+        spec=dataset_spec,
+        seed=config["seed"],
+        env_settings=env_settings,
+    script:
+        "../scripts/dataset.py"
