@@ -92,9 +92,8 @@ class MetaWorldEnv(Env):
         return states[:, -TCP - TARGET : -TCP]
 
     # -- protocol -------------------------------------------------------------------------------
-    def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
-        """A task (goal behind the wall) and a start after 1-20 random steps from its reset;
-        the goal is the scripted expert's state 30 env steps later (its actions are kept)."""
+    def random_start(self, rng: np.random.Generator) -> np.ndarray:
+        """A task (target behind the wall) and the state after 1-20 random steps from its reset."""
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             tasks = self._benchmark.train_tasks
@@ -102,7 +101,12 @@ class MetaWorldEnv(Env):
             self.env.reset()
             for _ in range(int(rng.integers(1, MAX_PREFIX + 1))):
                 self.env.step(np.append(rng.uniform(-1, 1, size=3), 0.0))
-        start = self.get_state()
+        return self.get_state()
+
+    def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
+        """A random start; the goal is the scripted expert's state 30 env steps later (its
+        actions are kept for the `expert` family)."""
+        start = self.random_start(rng)
         actions = self.expert(start, 30, rng, noise=0.0)
         goal = self.rollout(start[None], actions[None])[0, -1]
         return Anchor(start=start, goal=goal, goal_actions=actions)
@@ -242,5 +246,6 @@ def collect(
     env: Env, rng: np.random.Generator, n: int, length: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """The scripted expert with action noise 0.3 from random task starts."""
-    starts = np.stack([env.sample_anchor(rng, "train").start for _ in range(n)])
-    return starts, np.stack([_as_mw(env).expert(s, length, rng, noise=0.3) for s in starts])
+    mw = _as_mw(env)
+    starts = np.stack([mw.random_start(rng) for _ in range(n)])
+    return starts, np.stack([mw.expert(s, length, rng, noise=0.3) for s in starts])

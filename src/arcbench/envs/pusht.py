@@ -15,6 +15,8 @@ takes one 0.01 s settling substep, exactly as the reference's reset-to-state.
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 import pymunk
 
@@ -96,9 +98,8 @@ class PushTEnv(Env):
     action_dim = 2
     proprio_dim = 4
 
-    def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
-        """A random start (the reference's random-state ranges); the goal is the state after
-        30 env steps of the scripted pusher, whose actions are kept for `expert_replay`."""
+    def random_start(self, rng: np.random.Generator) -> np.ndarray:
+        """A settled random state in the reference's random-state ranges, at rest."""
         start = np.array(
             [
                 *rng.integers(50, 450, size=2),
@@ -109,7 +110,12 @@ class PushTEnv(Env):
             ],
             dtype=float,
         )
-        start = Sim(start).state()  # settle once, so the anchor is a state the sim reproduces
+        return Sim(start).state()  # settle once, so the anchor is a state the sim reproduces
+
+    def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
+        """A random start; the goal is the state after 30 env steps of the scripted pusher,
+        whose actions are kept for `expert_replay`."""
+        start = self.random_start(rng)
         actions = scripted_pusher(start, 30, rng, noise=0.05)
         goal = self.rollout(start[None], actions[None])[0, -1]
         return Anchor(start=start, goal=goal, goal_actions=actions)
@@ -257,34 +263,60 @@ def _segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.nd
     return np.linalg.norm(points - (a + t[..., None] * ab), axis=-1)
 
 
-def _draw(state: np.ndarray, size: int, supersample: int = 2) -> np.ndarray:
+@cache
+def _background(size: int, supersample: int) -> np.ndarray:
+    """The static layer (white canvas, goal T, walls), supersampled, float [n, n, 3]."""
     n = size * supersample
-    centres = (np.arange(n) + 0.5) * (WORLD / n)
-    pts = np.stack(np.meshgrid(centres, centres, indexing="xy"), axis=-1)  # [row=y, col=x, 2]
+    pts = _pixel_centres(n, 0, n, 0, n)
     img = np.full((n, n, 3), 255.0)
-    px = WORLD / n  # world units per supersampled pixel
-
-    def paint(mask: np.ndarray, color: tuple[int, ...]) -> None:
-        img[mask] = color
-
     for poly in tee_polygons(*GOAL_POSE):
-        paint(_inside_convex(pts, poly), COLORS["goal"])
+        img[_inside_convex(pts, poly)] = COLORS["goal"]
+    half_px = WORLD / n / 2
     for a, b in WALLS:
-        paint(
-            _segment_distance(pts, np.array(a, float), np.array(b, float)) <= 2.0 + px / 2,
-            COLORS["wall"],
+        img[_segment_distance(pts, np.array(a, float), np.array(b, float)) <= 2.0 + half_px] = (
+            COLORS["wall"]
         )
+    img.setflags(write=False)
+    return img
+
+
+def _pixel_centres(n: int, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
+    """World coordinates [rows, cols, 2] of the supersampled pixel centres in a window."""
+    step = WORLD / n
+    xs = (np.arange(c0, c1) + 0.5) * step
+    ys = (np.arange(r0, r1) + 0.5) * step
+    return np.stack(np.meshgrid(xs, ys, indexing="xy"), axis=-1)
+
+
+def _window(points: np.ndarray, margin: float, n: int) -> tuple[int, int, int, int]:
+    """Pixel rows/cols covering `points` [K, 2] (world units) plus `margin`, clipped to the image."""
+    lo = np.floor((points.min(axis=0) - margin) * n / WORLD).astype(int)
+    hi = np.ceil((points.max(axis=0) + margin) * n / WORLD).astype(int)
+    c0, r0 = np.clip(lo, 0, n)
+    c1, r1 = np.clip(hi, 0, n)
+    return int(r0), int(r1), int(c0), int(c1)
+
+
+def _draw(state: np.ndarray, size: int, supersample: int = 2) -> np.ndarray:
+    """One frame: the cached static layer, then the block and the agent drawn in their windows."""
+    n = size * supersample
+    img = _background(size, supersample).copy()
     light_block = tuple(min(255, int(c * 1.2)) for c in COLORS["block"])
     for poly in tee_polygons(state[2], state[3], state[4]):
+        r0, r1, c0, c1 = _window(poly, 2.0, n)
+        pts = _pixel_centres(n, r0, r1, c0, c1)
         inside = _inside_convex(pts, poly)
         edge = np.zeros(inside.shape, dtype=bool)
         for k in range(4):
-            edge |= _segment_distance(pts, poly[k], poly[(k + 1) % 4]) <= 1.0 * WORLD / 512
-        paint(inside, light_block)
-        paint(inside & edge, COLORS["block"])
-    d = np.linalg.norm(pts - state[:2], axis=-1)
-    paint(d <= AGENT_RADIUS, COLORS["agent"])
-    paint(d <= AGENT_RADIUS - 4, tuple(min(255, int(c * 1.2)) for c in COLORS["agent"]))
+            edge |= _segment_distance(pts, poly[k], poly[(k + 1) % 4]) <= 1.0
+        view = img[r0:r1, c0:c1]
+        view[inside] = light_block
+        view[inside & edge] = COLORS["block"]
+    r0, r1, c0, c1 = _window(state[None, :2], AGENT_RADIUS + 1.0, n)
+    d = np.linalg.norm(_pixel_centres(n, r0, r1, c0, c1) - state[:2], axis=-1)
+    view = img[r0:r1, c0:c1]
+    view[d <= AGENT_RADIUS] = COLORS["agent"]
+    view[d <= AGENT_RADIUS - 4] = tuple(min(255, int(c * 1.2)) for c in COLORS["agent"])
     down = img.reshape(size, supersample, size, supersample, 3).mean(axis=(1, 3))
     return np.clip(np.rint(down), 0, 255).astype(np.uint8)
 
@@ -294,5 +326,6 @@ def collect(
     env: Env, rng: np.random.Generator, n: int, length: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """The scripted pusher with noise 0.1 from random starts."""
-    starts = np.stack([env.sample_anchor(rng, "train").start for _ in range(n)])
+    assert isinstance(env, PushTEnv)
+    starts = np.stack([env.random_start(rng) for _ in range(n)])
     return starts, np.stack([scripted_pusher(s, length, rng, noise=0.1) for s in starts])

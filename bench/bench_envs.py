@@ -1,0 +1,102 @@
+"""True-cost execution throughput per env (env steps/s) against the raw simulator step loop of
+the same model in the same run: `mujoco.rollout` / `mj_step` for PointMaze, the numpy step for
+Wall, `space.step` with the PD update for Push-T, MetaWorld's own `step`.
+"""
+
+from __future__ import annotations
+
+import io
+import time
+import warnings
+
+import numpy as np
+import pyarrow.parquet as pq
+
+from arcbench import runtime
+from arcbench.candidates import PoolSpec, make_pool
+from arcbench.config import load_yaml
+from arcbench.envs.registry import env_factory, make_env
+from arcbench.execution import execute_pool
+
+SETTINGS = {"grid_k": 4}
+ANCHORS = {"pointmaze": 64, "wall": 64, "pusht": 4, "metaworld": 4, "umaze": 64, "fourrooms": 32}
+
+
+def _ours(env_name: str) -> float:
+    """Env steps/s of `execute_pool` on a freshly built pool (restores included)."""
+    families = tuple(load_yaml("config.yaml")["envs"]["families"][env_name].items())
+    horizon = 30
+    spec = PoolSpec(env_name, "test", (0,), ANCHORS[env_name], families, horizon)
+    anchors, cands = (pq.read_table(io.BytesIO(b)) for b in make_pool(spec, 0, SETTINGS))
+    factory = env_factory(env_name, SETTINGS)
+    factory(0)  # construction is not execution
+    start = time.perf_counter()
+    execute_pool(factory, anchors, cands, tau=0.0)
+    return cands.num_rows * horizon / (time.perf_counter() - start)
+
+
+def _raw(env_name: str) -> float:
+    """Env steps/s of the bare simulator loop with no restore and no bookkeeping."""
+    rng = runtime.rng(0, "bench", env_name)
+    env = make_env(env_name, SETTINGS)
+    if env_name == "pointmaze":
+        import mujoco
+        from mujoco import rollout
+
+        n, steps = 768, 30
+        state = env._full_state(np.stack([env.sample_anchor(rng, "test").start for _ in range(n)]))
+        control = rng.uniform(-1, 1, size=(n, steps * 5, 2))
+        start = time.perf_counter()
+        rollout.rollout(env.model, mujoco.MjData(env.model), state, control)
+        return n * steps / (time.perf_counter() - start)
+    if env_name in ("wall", "umaze", "fourrooms"):
+        n, steps = 768, 30
+        states = np.stack([env.sample_anchor(rng, "test").start for _ in range(n)])
+        actions = (
+            rng.normal(0, 0.5, size=(n, steps, 2))
+            if env_name == "wall"
+            else np.tile([0.0, 1.0], (n, steps, 1))
+        )
+        start = time.perf_counter()
+        env.rollout(states, actions)
+        return n * steps / (time.perf_counter() - start)
+    if env_name == "pusht":
+        import pymunk
+
+        from arcbench.envs.pusht import DT, K_P, K_V, SUBSTEPS, Sim
+
+        sim = Sim(env.sample_anchor(rng, "test").start)
+        steps = 2000
+        start = time.perf_counter()
+        for _ in range(steps):
+            target = sim.agent.position + pymunk.Vec2d(rng.normal(0, 20.0), rng.normal(0, 20.0))
+            for _ in range(SUBSTEPS):
+                sim.agent.velocity += (
+                    K_P * (target - sim.agent.position) - K_V * sim.agent.velocity
+                ) * DT
+                sim.space.step(DT)
+        return steps / (time.perf_counter() - start)
+    if env_name == "metaworld":
+        steps = 2000
+        raw = env.env  # type: ignore[attr-defined]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            raw.reset()
+            actions = rng.uniform(-1, 1, size=(steps, 4))
+            start = time.perf_counter()
+            for action in actions:
+                if raw.curr_path_length >= raw.max_path_length - 1:
+                    raw.reset()
+                raw.step(action)
+        return steps / (time.perf_counter() - start)
+    raise ValueError(env_name)
+
+
+def run() -> list[tuple[str, str, float, float, str]]:
+    rows = []
+    for env_name in ANCHORS:
+        raw, ours = _raw(env_name), _ours(env_name)
+        rows.append(
+            (f"true-cost execution: {env_name}", "env steps/s", ours, raw, "vs raw step loop")
+        )
+    return rows
