@@ -1,0 +1,179 @@
+"""The JEPA-WM AdaLN predictor and proprio encoder, in the released key layout.
+
+Tokens: the visual tokens of each frame go through `predictor_embed`, the per-patch proprio
+feature is concatenated on the channel axis, and the sequence is flattened frame-major
+(t * N + h * W + w). Actions never become tokens: `action_encoder` embeds each frame's action, and
+every block turns it (SiLU, Linear) into shift/scale/gate for its attention and MLP branches,
+shared by all tokens of that frame. Attention is block-causal by frame with 3-D RoPE; after the
+blocks, `predictor_norm` normalises all channels jointly, the visual part goes through
+`predictor_proj` and the proprio part is the predicted proprio feature. Output frame t predicts
+frame t + 1.
+
+The RoPE is the reference's, not a textbook one (see `rope_3d`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from arcbench.models.dinov2 import Mlp
+
+
+@dataclass(frozen=True)
+class AdaLNConfig:
+    """Dimensions of an AdaLN predictor (defaults: the released Push-T JEPA-WM)."""
+
+    enc_dim: int = 384  # visual token width of the encoder
+    pred_dim: int = 384  # visual width inside the predictor
+    proprio_emb_dim: int = 16
+    action_dim: int = 10  # frameskip x env action dim
+    proprio_dim: int = 4
+    depth: int = 6
+    num_heads: int = 16
+    mlp_ratio: float = 4.0
+    grid: tuple[int, int] = (16, 16)
+
+    @property
+    def width(self) -> int:
+        return self.pred_dim + self.proprio_emb_dim
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["grid"] = list(self.grid)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> AdaLNConfig:
+        return cls(**{**d, "grid": tuple(d["grid"])})
+
+
+def rope_frequencies(dim: int) -> torch.Tensor:
+    """The reference's per-axis table: omega_j = 10000^(-j / (dim/2)), tiled twice ([w, w])."""
+    half = dim // 2
+    omega = 10000.0 ** (-torch.arange(half, dtype=torch.float32) / half)
+    return torch.cat([omega, omega])
+
+
+def rope_3d(x: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
+    """Rotate the first 3 * d dims of each head (d = head_dim // 3 rounded down to even) by
+    frame, row and column; the remaining dims pass through.
+
+    `x` [B, H, L, head_dim]; `positions` [L, 3] integer (frame, row, col), frames counted from
+    the start of the window. Element e of an axis chunk uses frequency omega[e mod d/2] and its
+    interleaved partner (-x[2j+1] for 2j, x[2j] for 2j+1): out = x cos + partner sin.
+    """
+    head_dim = x.shape[-1]
+    d = (head_dim // 3) // 2 * 2
+    freqs = rope_frequencies(d).to(x.device)
+    parts = []
+    for axis in range(3):
+        chunk = x[..., axis * d : (axis + 1) * d]
+        angle = positions[:, axis, None].to(x.dtype) * freqs[None].to(x.dtype)  # [L, d]
+        pairs = chunk.reshape(*chunk.shape[:-1], d // 2, 2)
+        partner = torch.stack([-pairs[..., 1], pairs[..., 0]], dim=-1).reshape(chunk.shape)
+        parts.append(chunk * angle.cos() + partner * angle.sin())
+    parts.append(x[..., 3 * d :])
+    return torch.cat(parts, dim=-1)
+
+
+def token_positions(
+    frames: int, grid: tuple[int, int], device: torch.device | None = None
+) -> torch.Tensor:
+    """(frame, row, col) of every token of a frame-major sequence, [frames * rows * cols, 3]."""
+    t, h, w = torch.meshgrid(
+        torch.arange(frames), torch.arange(grid[0]), torch.arange(grid[1]), indexing="ij"
+    )
+    return torch.stack([t, h, w], dim=-1).reshape(-1, 3).to(device)
+
+
+def frame_causal_mask(
+    frames: int, tokens_per_frame: int, device: torch.device | None = None
+) -> torch.Tensor:
+    """bool [L, L], True = may attend: a token of frame t sees every token of frames 0..t."""
+    frame = torch.arange(frames, device=device).repeat_interleave(tokens_per_frame)
+    return frame[:, None] >= frame[None, :]
+
+
+class RoPEAttention(nn.Module):
+    def __init__(self, dim: int, heads: int) -> None:
+        super().__init__()
+        self.heads = heads
+        self.qkv = nn.Linear(dim, 3 * dim, bias=True)
+        self.proj = nn.Linear(dim, dim)
+
+    def forward(self, x: torch.Tensor, mask: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
+        b, n, c = x.shape
+        q, k, v = self.qkv(x).reshape(b, n, 3, self.heads, c // self.heads).permute(2, 0, 3, 1, 4)
+        q, k = rope_3d(q, positions), rope_3d(k, positions)
+        out = F.scaled_dot_product_attention(q, k, v, attn_mask=mask)
+        return self.proj(out.transpose(1, 2).reshape(b, n, c))
+
+
+class AdaLNBlock(nn.Module):
+    def __init__(self, dim: int, heads: int, mlp_ratio: float) -> None:
+        super().__init__()
+        self.norm1 = nn.LayerNorm(dim, eps=1e-6)
+        self.attn = RoPEAttention(dim, heads)
+        self.norm2 = nn.LayerNorm(dim, eps=1e-6)
+        self.mlp = Mlp(dim, int(dim * mlp_ratio))
+        self.adaLN_modulation = nn.Sequential(nn.SiLU(), nn.Linear(dim, 6 * dim))
+
+    def forward(
+        self, x: torch.Tensor, cond: torch.Tensor, mask: torch.Tensor, positions: torch.Tensor
+    ) -> torch.Tensor:
+        """x [B, T*N, D]; cond [B, T, D] (the embedded action of each frame)."""
+        n = x.shape[1] // cond.shape[1]
+        mod = self.adaLN_modulation(cond).repeat_interleave(n, dim=1)
+        shift_msa, scale_msa, gate_msa, shift_mlp, scale_mlp, gate_mlp = mod.chunk(6, dim=-1)
+        x = x + gate_msa * self.attn(self.norm1(x) * (1 + scale_msa) + shift_msa, mask, positions)
+        return x + gate_mlp * self.mlp(self.norm2(x) * (1 + scale_mlp) + shift_mlp)
+
+
+class AdaLNPredictor(nn.Module):
+    """`VisionTransformerAdaLN` of JEPA-WM (action encoder inside, proprio as a feature)."""
+
+    def __init__(self, config: AdaLNConfig) -> None:
+        super().__init__()
+        self.config = config
+        width = config.width
+        self.predictor_embed = nn.Linear(config.enc_dim, config.pred_dim)
+        self.action_encoder = nn.Linear(config.action_dim, width)
+        self.predictor_blocks = nn.ModuleList(
+            AdaLNBlock(width, config.num_heads, config.mlp_ratio) for _ in range(config.depth)
+        )
+        self.predictor_norm = nn.LayerNorm(width, eps=1e-6)
+        self.predictor_proj = nn.Linear(config.pred_dim, config.enc_dim)
+
+    def forward(
+        self, visual: torch.Tensor, actions: torch.Tensor, proprio: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """visual [B, T, N, enc_dim], actions [B, T, action_dim], proprio features [B, T, N, P]
+        -> (visual [B, T, N, enc_dim], proprio features [B, T, N, P]), frame t predicting t + 1."""
+        b, t, n, _ = visual.shape
+        x = torch.cat([self.predictor_embed(visual), proprio], dim=-1).reshape(b, t * n, -1)
+        cond = self.action_encoder(actions)
+        mask = frame_causal_mask(t, n, x.device)
+        positions = token_positions(t, self.config.grid, x.device)
+        for block in self.predictor_blocks:
+            x = block(x, cond, mask, positions)
+        x = self.predictor_norm(x).reshape(b, t, n, -1)
+        pred = self.config.pred_dim
+        return self.predictor_proj(x[..., :pred]), x[..., pred:]
+
+
+class ProprioEncoder(nn.Module):
+    """`ProprioceptiveEmbedding`: a Conv1d with kernel 1 from proprio dims to the feature width."""
+
+    def __init__(self, proprio_dim: int, emb_dim: int) -> None:
+        super().__init__()
+        self.patch_embed = nn.Conv1d(proprio_dim, emb_dim, kernel_size=1)
+
+    def forward(self, proprio: torch.Tensor, tokens: int) -> torch.Tensor:
+        """Normalised proprio [B, T, p] -> per-patch features [B, T, tokens, emb_dim]."""
+        b, t, p = proprio.shape
+        feat = self.patch_embed(proprio.reshape(b * t, p, 1)).reshape(b, t, -1)
+        return feat[:, :, None, :].expand(b, t, tokens, feat.shape[-1])
