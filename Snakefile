@@ -8,7 +8,9 @@ configfile: workflow.source_path("config.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/checkpoints.smk"
 include: "workflow/rules/datasets.smk"
+include: "workflow/rules/models.smk"
 include: "workflow/rules/candidates.smk"
+include: "workflow/rules/scores.smk"
 
 
 rule all:

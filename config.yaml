@@ -16,6 +16,8 @@ threads:
   datasets: 1
   candidates: 1
   costs: 2
+  train: 2
+  score: 2
 # Refuse to download a checkpoint without a pinned sha256 unless this is true; the computed hash
 # is then recorded in the run record and printed.
 allow_unpinned: false
@@ -44,6 +46,46 @@ checkpoints:
     url: https://dl.fbaipublicfiles.com/dinov2/dinov2_vits14/dinov2_vits14_pretrain.pth
     sha256: null
 
+# Local stand-in world models (models: local), trained in the DAG on the offline datasets.
+local_models:
+  variant: dinov2 # the image-encoder (DINOv2-role) backbone
+  encoder: {patch_size: 8, embed_dim: 96, depth: 4, num_heads: 4, mlp_ratio: 4.0}
+  predictor: {pred_dim: 96, proprio_emb_dim: 16, depth: 3, num_heads: 4, mlp_ratio: 4.0}
+  encoder_lr: 0.0015
+  encoder_batch: 64
+  predictor_lr: 0.001
+  predictor_batch: 64
+  hist: 3 # frames of context in predictor training (num_hist)
+  rollout_steps: 2 # JEPA-WM's multi-step rollout loss
+# Which pools are scored, by which latent objectives (all deployable).
+scoring:
+  envs: [pusht, metaworld, pointmaze, wall]
+  splits: [test]
+  scorers: [official_l2, l1, repr_sim]
+  batch: 512
+  alpha: 0.1 # proprio weight of the objectives, as every released sim config
+  ctxt_window: 2
+# Official mode (models: official): the released checkpoints and their dims. DATA_STATS are the
+# released normalisation statistics per env dimension; only Push-T's action statistics are
+# known to this project (DINO-WM's pusht_dset.py); the rest stay null, and official scoring of
+# an env refuses to run until they are configured.
+official:
+  encoder: {checkpoint: dinov2_vits14, img_size: 518, patch_size: 14, embed_dim: 384, depth: 12, num_heads: 6, mlp_ratio: 4.0}
+  image_size: 224
+  predictor: {pred_dim: 384, proprio_emb_dim: 16, depth: 6, num_heads: 16, mlp_ratio: 4.0}
+  envs:
+    pusht:
+      checkpoint: jepa_wm_pusht
+      data_stats: {action_mean: [-0.0087, 0.0068], action_std: [0.2019, 0.2002], proprio_mean: null, proprio_std: null}
+    metaworld:
+      checkpoint: jepa_wm_metaworld
+      data_stats: {action_mean: null, action_std: null, proprio_mean: null, proprio_std: null}
+    pointmaze:
+      checkpoint: jepa_wm_pointmaze
+      data_stats: {action_mean: null, action_std: null, proprio_mean: null, proprio_std: null}
+    wall:
+      checkpoint: jepa_wm_wall
+      data_stats: {action_mean: null, action_std: null, proprio_mean: null, proprio_std: null}
 # Committed locks of the test split's anchors and candidates, per scale and env.
 locks: locks
 # Environment settings shared by every scale.
@@ -71,6 +113,7 @@ envs:
 # splits) and anchors per seed. FourRooms pool seeds also pick the door layout.
 scales:
   smoke:
+    training: {encoder_steps: 20, predictor_epochs: 1}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
       wall: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
@@ -84,6 +127,7 @@ scales:
       pusht: {trajectories: 8, length: 30}
       metaworld: {trajectories: 8, length: 30}
   default:
+    training: {encoder_steps: 1500, predictor_epochs: 20}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
       wall: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -97,6 +141,7 @@ scales:
       pusht: {trajectories: 400, length: 50}
       metaworld: {trajectories: 300, length: 50}
   paper:
+    training: {encoder_steps: 6000, predictor_epochs: 50}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
       wall: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}

@@ -47,12 +47,20 @@ COSTS = pa.schema(
         ("useful", pa.bool_()),  # per anchor: max - min true cost over its candidates > tau
     ]
 )
+SCORES = pa.schema(
+    [
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("score", pa.float64()),  # lower = preferred
+    ]
+)
 SORT_KEYS = {
+    "scores": ["anchor_id", "cand_id"],
     "anchors": ["anchor_id"],
     "candidates": ["anchor_id", "cand_id"],
     "costs": ["anchor_id", "cand_id"],
 }
-SCHEMAS = {"anchors": ANCHORS, "candidates": CANDIDATES, "costs": COSTS}
+SCHEMAS = {"anchors": ANCHORS, "candidates": CANDIDATES, "costs": COSTS, "scores": SCORES}
 
 
 class SchemaMismatch(ArcbenchError):

@@ -110,6 +110,112 @@ def dataset_outputs():
     ]
 
 
+def encoder_settings(wildcards):
+    """Architecture and budget of one local encoder (the image size is the datasets')."""
+    lm = config["local_models"]
+    return {
+        "arch": {**lm["encoder"], "img_size": config["envs"]["image_size"]},
+        "steps": config["scales"][SCALE]["training"]["encoder_steps"],
+        "batch": lm["encoder_batch"],
+        "lr": lm["encoder_lr"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+def predictor_settings(wildcards):
+    lm = config["local_models"]
+    return {
+        "encoder_arch": {**lm["encoder"], "img_size": config["envs"]["image_size"]},
+        "arch": lm["predictor"],
+        "epochs": config["scales"][SCALE]["training"]["predictor_epochs"],
+        "batch": lm["predictor_batch"],
+        "lr": lm["predictor_lr"],
+        "hist": lm["hist"],
+        "rollout_steps": lm["rollout_steps"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+MODEL = "local" if config["models"] == "local" else "official"
+
+
+def model_files(wildcards):
+    """Encoder and predictor of the scored model: trained locally, or the fetched releases."""
+    if wildcards.model == "local":
+        base = f"results/models/{wildcards.env}/{config['local_models']['variant']}"
+        return {"encoder": f"{base}/encoder.pth", "predictor": f"{base}/predictor.pth"}
+    official = config["official"]
+    return {
+        "encoder": f"resources/checkpoints/{official['encoder']['checkpoint']}.pth",
+        "predictor": f"resources/checkpoints/{official['envs'][wildcards.env]['checkpoint']}.pth",
+    }
+
+
+def score_settings(wildcards):
+    """How a pool is scored; for official models also the released dims and DATA_STATS."""
+    settings = {
+        "device": config["device"],
+        "batch": config["scoring"]["batch"],
+        "source": (
+            "trained locally in this DAG"
+            if wildcards.model == "local"
+            else "official release"
+        ),
+        "official": {
+            "alpha": config["scoring"]["alpha"],
+            "ctxt_window": config["scoring"]["ctxt_window"],
+        },
+    }
+    if wildcards.model == "official":
+        official = config["official"]
+        entry = official["envs"][wildcards.env]
+        env_dims = {
+            "pusht": (2, 4),
+            "metaworld": (4, 4),
+            "pointmaze": (2, 4),
+            "wall": (2, 2),
+        }
+        action_dim, proprio_dim = env_dims[wildcards.env]
+        tile = lambda v: (
+            None if v is None else list(v) * 5
+        )  # noqa: E731  one model action = 5 env actions
+        stats = entry["data_stats"]
+        encoder = {k: v for k, v in official["encoder"].items() if k != "checkpoint"}
+        grid = official["image_size"] // encoder["patch_size"]
+        settings["official"]["arch"] = {
+            "encoder": encoder,
+            "predictor": {
+                **official["predictor"],
+                "enc_dim": encoder["embed_dim"],
+                "action_dim": 5 * action_dim,
+                "proprio_dim": proprio_dim,
+                "grid": [grid, grid],
+            },
+            "image_size": official["image_size"],
+        }
+        settings["official"]["data_stats"] = {
+            "action_mean": tile(stats["action_mean"]),
+            "action_std": tile(stats["action_std"]),
+            "proprio_mean": stats["proprio_mean"],
+            "proprio_std": stats["proprio_std"],
+            "frameskip": 5,
+        }
+    return settings
+
+
+def score_outputs():
+    """Every score table of the configured model source."""
+    sc = config["scoring"]
+    return [
+        f"results/scores/{env}/{split}/{MODEL}/{scorer}.parquet"
+        for env in sc["envs"]
+        for split in sc["splits"]
+        for scorer in sc["scorers"]
+    ]
+
+
 def pool_outputs():
     """Every pool and its costs at the configured scale."""
     return [
@@ -121,9 +227,12 @@ def pool_outputs():
 
 def all_targets():
     """Every table and figure the workflow defines; stages add theirs as they land."""
-    return dataset_outputs() + pool_outputs()
+    return dataset_outputs() + pool_outputs() + score_outputs()
 
 
 wildcard_constraints:
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
+    model="local|official",
+    variant="dinov2",
+    scorer="official_l2|l1|repr_sim",

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official]
 properties:
   scale:
     description: which counts to use
@@ -25,8 +25,10 @@ properties:
     description: threads per heavy rule
     type: object
     additionalProperties: false
-    required: [fetch, datasets, candidates, costs]
+    required: [fetch, datasets, candidates, costs, train, score]
     properties:
+      train: {type: integer, minimum: 1}
+      score: {type: integer, minimum: 1}
       fetch: {type: integer, minimum: 1}
       datasets: {type: integer, minimum: 1}
       candidates: {type: integer, minimum: 1}
@@ -89,8 +91,15 @@ properties:
       ".*":
         type: object
         additionalProperties: false
-        required: [pools, datasets]
+        required: [pools, datasets, training]
         properties:
+          training:
+            type: object
+            additionalProperties: false
+            required: [encoder_steps, predictor_epochs]
+            properties:
+              encoder_steps: {type: integer, minimum: 1}
+              predictor_epochs: {type: integer, minimum: 1}
           datasets:
             type: object
             additionalProperties: false
@@ -120,6 +129,86 @@ properties:
                     properties:
                       seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
                       anchors: {type: integer, minimum: 1}
+  local_models:
+    type: object
+    additionalProperties: false
+    required: [variant, encoder, predictor, encoder_lr, encoder_batch, predictor_lr, predictor_batch, hist, rollout_steps]
+    properties:
+      variant: {enum: [dinov2]}
+      encoder:
+        type: object
+        additionalProperties: false
+        required: [patch_size, embed_dim, depth, num_heads, mlp_ratio]
+        properties:
+          patch_size: {type: integer, minimum: 1}
+          embed_dim: {type: integer, minimum: 8, maximum: 128}
+          depth: {type: integer, minimum: 1, maximum: 4}
+          num_heads: {type: integer, minimum: 1}
+          mlp_ratio: {type: number, exclusiveMinimum: 0}
+      predictor: {$ref: "#/$defs/predictor"}
+      encoder_lr: {type: number, exclusiveMinimum: 0}
+      encoder_batch: {type: integer, minimum: 1}
+      predictor_lr: {type: number, exclusiveMinimum: 0}
+      predictor_batch: {type: integer, minimum: 1}
+      hist: {type: integer, minimum: 1}
+      rollout_steps: {type: integer, minimum: 1}
+  scoring:
+    type: object
+    additionalProperties: false
+    required: [envs, splits, scorers, batch, alpha, ctxt_window]
+    properties:
+      envs: {type: array, items: {enum: [pusht, metaworld, pointmaze, wall]}, uniqueItems: true}
+      splits: {type: array, items: {enum: [train, val, test]}, uniqueItems: true}
+      scorers: {type: array, items: {enum: [official_l2, l1, repr_sim]}, uniqueItems: true, minItems: 1}
+      batch: {type: integer, minimum: 1}
+      alpha: {type: number, minimum: 0}
+      ctxt_window: {type: integer, minimum: 1}
+  official:
+    type: object
+    additionalProperties: false
+    required: [encoder, image_size, predictor, envs]
+    properties:
+      encoder:
+        type: object
+        additionalProperties: false
+        required: [checkpoint, img_size, patch_size, embed_dim, depth, num_heads, mlp_ratio]
+        properties:
+          checkpoint: {type: string}
+          img_size: {type: integer, minimum: 1}
+          patch_size: {type: integer, minimum: 1}
+          embed_dim: {type: integer, minimum: 1}
+          depth: {type: integer, minimum: 1}
+          num_heads: {type: integer, minimum: 1}
+          mlp_ratio: {type: number, exclusiveMinimum: 0}
+      image_size: {type: integer, minimum: 1}
+      predictor: {$ref: "#/$defs/predictor"}
+      envs:
+        type: object
+        additionalProperties: false
+        propertyNames: {enum: [pusht, metaworld, pointmaze, wall]}
+        patternProperties:
+          ".*":
+            type: object
+            additionalProperties: false
+            required: [checkpoint, data_stats]
+            properties:
+              checkpoint: {type: string}
+              data_stats:
+                type: object
+                additionalProperties: false
+                required: [action_mean, action_std, proprio_mean, proprio_std]
+                patternProperties:
+                  ".*": {type: [array, "null"], items: {type: number}}
 $defs:
+  predictor:
+    type: object
+    additionalProperties: false
+    required: [pred_dim, proprio_emb_dim, depth, num_heads, mlp_ratio]
+    properties:
+      pred_dim: {type: integer, minimum: 1}
+      proprio_emb_dim: {type: integer, minimum: 1}
+      depth: {type: integer, minimum: 1}
+      num_heads: {type: integer, minimum: 1}
+      mlp_ratio: {type: number, exclusiveMinimum: 0}
   env:
     enum: [pointmaze, wall, pusht, metaworld, umaze, fourrooms]

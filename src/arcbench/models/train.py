@@ -1,0 +1,218 @@
+"""Training the local stand-ins: encoder pre-training, then the predictor on frozen latents.
+
+1. Encoder (the DINOv2 role): the DINOv2 module class at a small configuration, pre-trained with
+   a masked-latent objective in the I-JEPA family: patches inside random blocks are replaced by
+   the mask token in the student's input, a small head predicts the EMA teacher's (layer-normed)
+   tokens at those positions, and the EMA teacher is kept as the frozen encoder.
+2. Latents of the whole dataset are encoded once and cached.
+3. Predictor: the AdaLN predictor (same code as the official one, smaller) and its proprio
+   encoder, trained on windows of `hist` frames with teacher forcing plus a multi-step rollout
+   loss (the last prediction fed back, as JEPA-WM's 2-step rollout training).
+
+Everything is seeded through `torch.Generator`s derived from the config seed; with the thread
+count fixed and deterministic algorithms on, the same config gives the same weights.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig, normalise_images
+from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
+
+Progress = Callable[[int], None] | None
+
+
+def init_weights(module: nn.Module, generator: torch.Generator) -> None:
+    """Truncated-normal(0.02) linear/conv weights, zero biases, unit norms; ViT conventions."""
+    for name, param in sorted(module.named_parameters()):
+        with torch.no_grad():
+            if name.endswith("bias") or "mask_token" in name:
+                param.zero_()
+            elif name.endswith("weight") and param.ndim == 1:
+                param.fill_(1.0)
+            elif "gamma" in name:
+                param.fill_(0.1)
+            else:
+                param.copy_(torch.randn(param.shape, generator=generator).clamp_(-2, 2) * 0.02)
+
+
+def block_masks(
+    batch: int, grid: int, generator: torch.Generator, ratio: tuple[float, float] = (0.25, 0.5)
+) -> torch.Tensor:
+    """bool [batch, grid * grid]: one random rectangle per image covering `ratio` of the patches."""
+    masks = torch.zeros(batch, grid, grid, dtype=torch.bool)
+    for i in range(batch):
+        area = (
+            grid
+            * grid
+            * (ratio[0] + (ratio[1] - ratio[0]) * torch.rand((), generator=generator).item())
+        )
+        aspect = math.exp((torch.rand((), generator=generator).item() - 0.5) * math.log(3.0))
+        h = max(1, min(grid, round(math.sqrt(area * aspect))))
+        w = max(1, min(grid, round(area / h)))
+        top = int(torch.randint(0, grid - h + 1, (), generator=generator))
+        left = int(torch.randint(0, grid - w + 1, (), generator=generator))
+        masks[i, top : top + h, left : left + w] = True
+    return masks.reshape(batch, -1)
+
+
+def pretrain_encoder(
+    images: np.ndarray,
+    config: ViTConfig,
+    steps: int,
+    batch: int,
+    lr: float,
+    seed: int,
+    progress: Progress = None,
+    device: str = "cpu",
+) -> DinoVisionTransformer:
+    """Masked-latent pre-training against an EMA target; returns the (frozen) EMA encoder.
+
+    `images` uint8 [M, H, W, 3] at the model's input size.
+    """
+    gen = torch.Generator().manual_seed(seed)
+    student = DinoVisionTransformer(config)
+    init_weights(student, gen)
+    teacher = copy.deepcopy(student).requires_grad_(False)
+    dim = config.embed_dim
+    head = nn.Sequential(nn.Linear(dim, 2 * dim), nn.GELU(), nn.Linear(2 * dim, dim))
+    init_weights(head, gen)
+    student.to(device)
+    teacher.to(device)
+    head.to(device)
+    params = list(student.parameters()) + list(head.parameters())
+    opt = torch.optim.AdamW(params, lr=lr, weight_decay=0.05)
+    grid = config.img_size // config.patch_size
+    for step in range(steps):
+        idx = torch.randint(0, len(images), (batch,), generator=gen).numpy()
+        x = normalise_images(torch.from_numpy(images[idx]).to(device))
+        masks = block_masks(batch, grid, gen).to(device)
+        with torch.no_grad():
+            target = F.layer_norm(teacher.patch_tokens(x), (dim,))
+        pred = head(student.forward_features(x, masks=masks)["x_norm_patchtokens"])
+        loss = F.mse_loss(pred[masks], target[masks])
+        for group in opt.param_groups:
+            group["lr"] = (
+                lr
+                * min(1.0, (step + 1) / max(1, steps // 10))
+                * 0.5
+                * (1 + math.cos(math.pi * step / steps))
+            )
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        momentum = 1.0 - (1.0 - 0.996) * 0.5 * (1 + math.cos(math.pi * step / steps))
+        with torch.no_grad():
+            for t_param, s_param in zip(teacher.parameters(), student.parameters(), strict=True):
+                t_param.mul_(momentum).add_(s_param.detach(), alpha=1.0 - momentum)
+        if progress is not None:
+            progress(1)
+    return teacher.cpu().eval()
+
+
+@torch.inference_mode()
+def encode_frames(
+    encoder: DinoVisionTransformer, images: np.ndarray, batch: int = 128, device: str = "cpu"
+) -> np.ndarray:
+    """uint8 [..., H, W, 3] -> float32 patch tokens [..., N, E] (the cached latents)."""
+    flat = images.reshape(-1, *images.shape[-3:])
+    encoder = encoder.to(device).eval()
+    out = [
+        encoder.patch_tokens(
+            normalise_images(torch.from_numpy(flat[i : i + batch]).to(device))
+        ).cpu()
+        for i in range(0, len(flat), batch)
+    ]
+    tokens = torch.cat(out).numpy()
+    return tokens.reshape(*images.shape[:-3], *tokens.shape[-2:])
+
+
+def train_predictor(
+    latents: np.ndarray,
+    proprio: np.ndarray,
+    actions: np.ndarray,
+    config: AdaLNConfig,
+    epochs: int,
+    batch: int,
+    lr: float,
+    seed: int,
+    hist: int = 3,
+    rollout_steps: int = 2,
+    progress: Progress = None,
+    device: str = "cpu",
+) -> tuple[AdaLNPredictor, ProprioEncoder]:
+    """Train on all windows of `hist + rollout_steps - 1` frames.
+
+    latents [T, F, N, E] (frozen), proprio [T, F, p] and model actions [T, F - 1, A], both
+    already normalised. Loss per frame: visual MSE + proprio-feature MSE (targets from the
+    proprio encoder, detached), over the teacher-forced outputs and each rollout step.
+    """
+    gen = torch.Generator().manual_seed(seed)
+    predictor = AdaLNPredictor(config)
+    prop_enc = ProprioEncoder(config.proprio_dim, config.proprio_emb_dim)
+    init_weights(predictor, gen)
+    init_weights(prop_enc, gen)
+    predictor.to(device).train()
+    prop_enc.to(device).train()
+    opt = torch.optim.AdamW(
+        list(predictor.parameters()) + list(prop_enc.parameters()), lr=lr, weight_decay=0.01
+    )
+    span = hist + rollout_steps - 1
+    n_traj, n_frames = latents.shape[:2]
+    windows = np.array(
+        [(t, s) for t in range(n_traj) for s in range(n_frames - span)], dtype=np.int64
+    )
+    tokens = latents.shape[2]
+    z_all = torch.from_numpy(latents)
+    p_all = torch.from_numpy(proprio).float()
+    a_all = torch.from_numpy(actions).float()
+    steps_per_epoch = max(1, len(windows) // batch)
+    total = epochs * steps_per_epoch
+    step = 0
+    for _ in range(epochs):
+        order = torch.randperm(len(windows), generator=gen).numpy()
+        for k in range(steps_per_epoch):
+            sel = windows[order[k * batch : (k + 1) * batch]]
+            frame_idx = sel[:, 1:2] + np.arange(span + 1)[None]
+            z = z_all[sel[:, :1], frame_idx].to(device)  # [B, span+1, N, E]
+            p = prop_enc(p_all[sel[:, :1], frame_idx].to(device), tokens)
+            a = a_all[sel[:, :1], frame_idx[:, :span]].to(device)
+            target_p = p.detach()
+            out_v, out_p = predictor(z[:, :hist], a[:, :hist], p[:, :hist])
+            loss = F.mse_loss(out_v, z[:, 1 : hist + 1]) + F.mse_loss(
+                out_p, target_p[:, 1 : hist + 1]
+            )
+            ctx_v, ctx_p = z[:, :hist], p[:, :hist]
+            last_v, last_p = out_v[:, -1:], out_p[:, -1:]
+            for r in range(1, rollout_steps):
+                ctx_v = torch.cat([ctx_v[:, 1:], last_v], dim=1)
+                ctx_p = torch.cat([ctx_p[:, 1:], last_p], dim=1)
+                roll_v, roll_p = predictor(ctx_v, a[:, r : r + hist], ctx_p)
+                last_v, last_p = roll_v[:, -1:], roll_p[:, -1:]
+                loss = (
+                    loss
+                    + F.mse_loss(last_v[:, 0], z[:, hist + r])
+                    + F.mse_loss(last_p[:, 0], target_p[:, hist + r])
+                )
+            for group in opt.param_groups:
+                group["lr"] = (
+                    lr
+                    * min(1.0, (step + 1) / max(1, total // 10))
+                    * 0.5
+                    * (1 + math.cos(math.pi * step / total))
+                )
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            step += 1
+            if progress is not None:
+                progress(1)
+    return predictor.cpu().eval(), prop_enc.cpu().eval()

@@ -1,0 +1,131 @@
+"""A frozen world model as the audit uses it: encode observations, unroll candidates, score.
+
+One class serves local and official models: both are an encoder in DINOv2's layout plus a
+predictor checkpoint in the released layout, with the normalisation statistics (the local
+dataset's, or the released `DATA_STATS` from config) and the planning settings (alpha,
+context window).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from arcbench.errors import ConfigError
+from arcbench.models.checkpoint import load_file, load_into, released_parts
+from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig, normalise_images
+from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
+from arcbench.models.rollout import unroll
+from arcbench.objectives import Objective
+
+
+@dataclass
+class WorldModel:
+    encoder: DinoVisionTransformer
+    predictor: AdaLNPredictor
+    proprio_encoder: ProprioEncoder
+    stats: dict[str, list[float]]
+    image_size: int
+    frameskip: int = 5
+    alpha: float = 0.1
+    ctxt_window: int = 2
+    device: str = "cpu"
+
+    def __post_init__(self) -> None:
+        for module in (self.encoder, self.predictor, self.proprio_encoder):
+            module.to(self.device).eval().requires_grad_(False)
+        as_t = lambda key: torch.tensor(self.stats[key], dtype=torch.float32, device=self.device)  # noqa: E731
+        self._act_mean, self._act_std = as_t("action_mean"), as_t("action_std")
+        self._prop_mean, self._prop_std = as_t("proprio_mean"), as_t("proprio_std")
+
+    @property
+    def tokens(self) -> int:
+        grid = self.predictor.config.grid
+        return grid[0] * grid[1]
+
+    @torch.inference_mode()
+    def encode(self, images: np.ndarray, batch: int = 64) -> torch.Tensor:
+        """uint8 RGB [B, H, W, 3] at the model's image size -> patch tokens [B, N, E]."""
+        out = []
+        for lo in range(0, len(images), batch):
+            x = torch.from_numpy(np.ascontiguousarray(images[lo : lo + batch])).to(self.device)
+            out.append(self.encoder.patch_tokens(normalise_images(x)))
+        return torch.cat(out)
+
+    @torch.inference_mode()
+    def proprio_features(self, proprio: np.ndarray) -> torch.Tensor:
+        """Raw proprio [B, p] -> normalised -> per-patch features [B, N, P]."""
+        x = (
+            torch.as_tensor(proprio, dtype=torch.float32, device=self.device) - self._prop_mean
+        ) / self._prop_std
+        return self.proprio_encoder(x[:, None], self.tokens)[:, 0]
+
+    def model_actions(self, actions: np.ndarray) -> torch.Tensor:
+        """Env-unit actions [C, T, a] -> normalised model actions [T / frameskip, C, frameskip * a]
+        ("(f d)": the frameskip env actions of a chunk concatenated, f outer)."""
+        c, t, a = actions.shape
+        chunks = torch.as_tensor(actions, dtype=torch.float32, device=self.device).reshape(
+            c, t // self.frameskip, self.frameskip * a
+        )
+        return ((chunks - self._act_mean) / self._act_std).transpose(0, 1)
+
+    @torch.inference_mode()
+    def cost(
+        self,
+        ctx_v: torch.Tensor,
+        ctx_p: torch.Tensor,
+        goal_v: torch.Tensor,
+        goal_p: torch.Tensor,
+        actions: torch.Tensor,
+        objective: Objective,
+    ) -> torch.Tensor:
+        """Context/goal [B, N, *] (one row per candidate), model actions [H, B, A] -> cost [B]."""
+        vis, prop = unroll(self.predictor, ctx_v, ctx_p, actions, self.ctxt_window)
+        return objective(vis[-1], prop[-1], goal_v, goal_p, self.alpha)
+
+
+def load_world_model(
+    encoder_path: str | Path,
+    predictor_path: str | Path,
+    settings: dict[str, Any],
+    device: str = "cpu",
+) -> WorldModel:
+    """Build a world model from an encoder file (DINOv2 layout) and a predictor checkpoint.
+
+    A local checkpoint carries its own `arch` and `stats`; for an official one they come from
+    `settings` (config: the released dims and DATA_STATS).
+    """
+    parts = released_parts(predictor_path)
+    arch = parts.get("arch") or settings.get("arch")
+    stats = parts.get("stats") or settings.get("data_stats")
+    if arch is None:
+        raise ConfigError(
+            f"{predictor_path}: no `arch` block in the checkpoint and none configured (official.<env>.arch)"
+        )
+    if stats is None or any(v is None for v in stats.values()):
+        raise ConfigError(
+            f"{predictor_path}: normalisation statistics incomplete (official.<env>.data_stats: {stats}); "
+            "the released DATA_STATS must be configured for official models"
+        )
+    encoder = DinoVisionTransformer(ViTConfig(**arch["encoder"]))
+    load_into(encoder, load_file(encoder_path), f"{encoder_path} (encoder)")
+    pred_cfg = AdaLNConfig.from_dict(arch["predictor"])
+    predictor = AdaLNPredictor(pred_cfg)
+    load_into(predictor, parts["predictor"], f"{predictor_path} ['predictor']")
+    proprio = ProprioEncoder(pred_cfg.proprio_dim, pred_cfg.proprio_emb_dim)
+    load_into(proprio, parts["proprio_encoder"], f"{predictor_path} ['proprio_encoder']")
+    return WorldModel(
+        encoder=encoder,
+        predictor=predictor,
+        proprio_encoder=proprio,
+        stats=stats,
+        image_size=int(arch["image_size"]),
+        frameskip=int(stats.get("frameskip", 5)),
+        alpha=float(settings.get("alpha", 0.1)),
+        ctxt_window=int(settings.get("ctxt_window", 2)),
+        device=device,
+    )
