@@ -2,6 +2,7 @@
 the released checkpoint layout plus `arch` and the dataset's normalisation `stats`."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
@@ -17,7 +18,7 @@ with job(snakemake) as j:
     configure_torch(snakemake.threads)
     settings = snakemake.params.settings
     data = np.load(snakemake.input.data)
-    stats = json.loads(open(snakemake.input.stats).read())
+    stats = json.loads(Path(snakemake.input.stats).read_text())
     encoder = DinoVisionTransformer(ViTConfig(**settings["encoder_arch"]))
     encoder.load_state_dict(load_file(snakemake.input.encoder))
     latents = encode_frames(encoder, data["images"], device=settings["device"])
