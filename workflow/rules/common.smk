@@ -1,6 +1,7 @@
 # Shared helpers: config validation at DAG start, the editable-install check, code
 # fingerprints and the per-rule settings passed as params.
 import re
+from argparse import Namespace
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -216,6 +217,37 @@ def score_outputs():
     ]
 
 
+def reproducibility_tables(wildcards):
+    """One entry per stored official_l2 score table: the files and settings to re-score it."""
+    entries = []
+    for env in config["scoring"]["envs"]:
+        for split in config["scoring"]["splits"]:
+            w = Namespace(env=env, split=split, model=MODEL)
+            entries.append(
+                {
+                    "env": env,
+                    "scorer": "official_l2",
+                    "scores": f"results/scores/{env}/{split}/{MODEL}/official_l2.parquet",
+                    "anchors": f"results/candidates/{env}/{split}/anchors.parquet",
+                    "candidates": f"results/candidates/{env}/{split}/candidates.parquet",
+                    **model_files(w),
+                    "settings": score_settings(w),
+                }
+            )
+    return entries
+
+
+def reproducibility_inputs(wildcards):
+    return sorted(
+        {
+            path
+            for entry in reproducibility_tables(wildcards)
+            for key, path in entry.items()
+            if key in ("scores", "anchors", "candidates", "encoder", "predictor")
+        }
+    )
+
+
 def pool_outputs():
     """Every pool and its costs at the configured scale."""
     return [
@@ -227,7 +259,12 @@ def pool_outputs():
 
 def all_targets():
     """Every table and figure the workflow defines; stages add theirs as they land."""
-    return dataset_outputs() + pool_outputs() + score_outputs()
+    return (
+        dataset_outputs()
+        + pool_outputs()
+        + score_outputs()
+        + ["results/audits/reproducibility.json"]
+    )
 
 
 wildcard_constraints:
@@ -235,4 +272,3 @@ wildcard_constraints:
     split="train|val|test",
     model="local|official",
     variant="dinov2",
-    scorer="official_l2|l1|repr_sim",

@@ -1,4 +1,6 @@
-# Stage: long-format parquet score tables, one per env x split x model x scorer.
+# Stage: long-format parquet score tables, one per env x split x model x scorer. One job writes
+# the tables of every configured scorer of a pool: they share the model, the rendered and
+# encoded observations and most of the unroll.
 
 
 rule score:
@@ -7,11 +9,14 @@ rule score:
         anchors="results/candidates/{env}/{split}/anchors.parquet",
         candidates="results/candidates/{env}/{split}/candidates.parquet",
     output:
-        "results/scores/{env}/{split}/{model}/{scorer}.parquet",
+        expand(
+            "results/scores/{{env}}/{{split}}/{{model}}/{scorer}.parquet",
+            scorer=config["scoring"]["scorers"],
+        ),
     log:
-        "logs/score/{env}/{split}/{model}/{scorer}.log",
+        "logs/score/{env}/{split}/{model}.log",
     benchmark:
-        "benchmarks/score/{env}/{split}/{model}/{scorer}.tsv"
+        "benchmarks/score/{env}/{split}/{model}.tsv"
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
@@ -19,5 +24,26 @@ rule score:
         code=env_fingerprint("score.py"),
         settings=score_settings,
         env_settings=env_settings,
+        scorers=config["scoring"]["scorers"],
     script:
         "../scripts/score.py"
+
+
+rule reproducibility:
+    input:
+        reproducibility_inputs,
+    output:
+        "results/audits/reproducibility.json",
+    log:
+        "logs/reproducibility/all.log",
+    benchmark:
+        "benchmarks/reproducibility/all.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["score"]
+    params:
+        code=fingerprint("reproducibility.py"),
+        tables=reproducibility_tables,
+        env_settings=env_settings,
+    script:
+        "../scripts/reproducibility.py"

@@ -1,4 +1,5 @@
-"""Score one pool with one world model and one latent objective: a long-format score table."""
+"""Score one pool with one world model under each configured latent objective: one long-format
+score table per objective."""
 
 from tqdm import tqdm
 
@@ -12,23 +13,24 @@ from arcbench.store import sha256_file
 with job(snakemake) as j:
     configure_torch(snakemake.threads)
     settings = snakemake.params.settings
-    scorer = scorers.get(snakemake.wildcards.scorer)
     anchors = tables.read("anchors", snakemake.input.anchors)
     candidates = tables.read("candidates", snakemake.input.candidates)
     model = load_world_model(
         snakemake.input.encoder, snakemake.input.predictor, settings["official"], settings["device"]
     )
     env = make_env(snakemake.wildcards.env, snakemake.params.env_settings)
-    with tqdm(
-        total=candidates.num_rows, desc=f"{scorer.name} candidates scored", mininterval=5.0
-    ) as bar:
-        scores = scorers.score_with_model(
-            model, env, anchors, candidates, scorer, settings["batch"], bar.update
-        )
     source = {
         "name": snakemake.wildcards.model,
         "source": settings["source"],
         "predictor_sha256": sha256_file(snakemake.input.predictor),
         "encoder_sha256": sha256_file(snakemake.input.encoder),
     }
-    j.write_bytes(snakemake.output[0], scorers.score_table(candidates, scores, scorer, source))
+    for name, path in zip(snakemake.params.scorers, snakemake.output, strict=True):
+        scorer = scorers.get(name)
+        with tqdm(
+            total=candidates.num_rows, desc=f"{name} candidates scored", mininterval=5.0
+        ) as bar:
+            scores = scorers.score_with_model(
+                model, env, anchors, candidates, scorer, settings["batch"], bar.update
+            )
+        j.write_bytes(path, scorers.score_table(candidates, scores, scorer, source))

@@ -1,0 +1,38 @@
+"""Re-score every stored table with the same checkpoint and settings; record the differences."""
+
+import json
+
+import numpy as np
+
+from arcbench import scorers, tables
+from arcbench.envs.registry import make_env
+from arcbench.models.world_model import load_world_model
+from arcbench.provenance import job
+from arcbench.runtime import configure_torch
+
+with job(snakemake) as j:
+    configure_torch(snakemake.threads)
+    report = []
+    for entry in snakemake.params.tables:
+        settings = entry["settings"]
+        stored = tables.read("scores", entry["scores"])
+        anchors = tables.read("anchors", entry["anchors"])
+        candidates = tables.read("candidates", entry["candidates"])
+        model = load_world_model(
+            entry["encoder"], entry["predictor"], settings["official"], settings["device"]
+        )
+        env = make_env(entry["env"], snakemake.params.env_settings)
+        again = scorers.score_with_model(
+            model, env, anchors, candidates, scorers.get(entry["scorer"]), settings["batch"]
+        )
+        diff = float(np.abs(again - stored.column("score").to_numpy()).max())
+        report.append({"scores": entry["scores"], "max_abs_diff": diff, "identical": diff == 0.0})
+        print(f"{entry['scores']}: max abs difference {diff}")
+    summary = {"tables": report, "all_identical": all(r["identical"] for r in report)}
+    j.write_bytes(
+        snakemake.output[0], (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode()
+    )
+    if not summary["all_identical"]:
+        raise SystemExit(
+            "re-scoring did not reproduce the stored score tables; see the report above"
+        )
