@@ -37,4 +37,6 @@ def check_recipe(weights: dict[str, torch.Tensor], npz: np.lib.npyio.NpzFile, pr
     keys = json.loads(str(npz[f"{prefix}keys" if prefix == "" else f"{prefix}_keys"]))
     assert sorted(weights) == sorted(keys)
     sums = np.array([weights[k].double().sum().item() for k in sorted(weights)])
-    np.testing.assert_allclose(sums, npz["param_sums" if prefix == "" else f"{prefix}_param_sums"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(
+        sums, npz["param_sums" if prefix == "" else f"{prefix}_param_sums"], rtol=0, atol=1e-9
+    )

@@ -10,10 +10,24 @@ import torch
 from arcbench.models.checkpoint import CheckpointError, load_into, released_parts, save_bytes
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
 
-SMALL = AdaLNConfig(enc_dim=16, pred_dim=16, proprio_emb_dim=8, action_dim=10, proprio_dim=4, depth=1, num_heads=2, grid=(2, 2))
+SMALL = AdaLNConfig(
+    enc_dim=16,
+    pred_dim=16,
+    proprio_emb_dim=8,
+    action_dim=10,
+    proprio_dim=4,
+    depth=1,
+    num_heads=2,
+    grid=(2, 2),
+)
 
 
-def _released(path: Path, predictor: AdaLNPredictor, proprio: ProprioEncoder, proprio_key: str = "proprio_encoder") -> None:
+def _released(
+    path: Path,
+    predictor: AdaLNPredictor,
+    proprio: ProprioEncoder,
+    proprio_key: str = "proprio_encoder",
+) -> None:
     """A file laid out as the releases are: DDP prefixes, optimiser state, scaler, epoch."""
     parts = {
         "predictor": {f"module.{k}": v for k, v in predictor.state_dict().items()},
@@ -43,8 +57,15 @@ def test_a_wrong_shape_is_named(tmp_path: Path) -> None:
     predictor = AdaLNPredictor(SMALL)
     _released(tmp_path / "ck.pth.tar", predictor, ProprioEncoder(4, 8))
     wider = AdaLNPredictor(AdaLNConfig(**{**SMALL.__dict__, "action_dim": 20}))
-    with pytest.raises(CheckpointError, match=r"(?s)ck.pth.tar: 1 mismatch.*action_encoder.weight: expected shape \(24, 20\), got \(24, 10\)"):
-        load_into(wider, released_parts(tmp_path / "ck.pth.tar")["predictor"], str(tmp_path / "ck.pth.tar"))
+    with pytest.raises(
+        CheckpointError,
+        match=r"(?s)ck.pth.tar: 1 mismatch.*action_encoder.weight: expected shape \(24, 20\), got \(24, 10\)",
+    ):
+        load_into(
+            wider,
+            released_parts(tmp_path / "ck.pth.tar")["predictor"],
+            str(tmp_path / "ck.pth.tar"),
+        )
 
 
 def test_missing_parts_and_foreign_files_are_named(tmp_path: Path) -> None:
@@ -58,7 +79,9 @@ def test_missing_parts_and_foreign_files_are_named(tmp_path: Path) -> None:
     state = predictor.state_dict()
     state.pop("predictor_norm.bias")
     state["extra.weight"] = torch.zeros(1)
-    with pytest.raises(CheckpointError, match=r"(?s)missing key predictor_norm.bias.*unexpected key extra.weight"):
+    with pytest.raises(
+        CheckpointError, match=r"(?s)missing key predictor_norm.bias.*unexpected key extra.weight"
+    ):
         load_into(AdaLNPredictor(SMALL), state, "x")
 
 

@@ -32,7 +32,10 @@ def models():
 
 def test_sizes_match_the_release(models) -> None:
     predictor, proprio, _ = models
-    assert sum(p.numel() for p in predictor.parameters()) == 17_626_480 and len(predictor.state_dict()) == 92
+    assert (
+        sum(p.numel() for p in predictor.parameters()) == 17_626_480
+        and len(predictor.state_dict()) == 92
+    )
     assert sum(p.numel() for p in proprio.parameters()) == 80
 
 
@@ -40,7 +43,9 @@ def test_forward_matches_official_code(models) -> None:
     predictor, proprio, data = models
     with torch.no_grad():
         feat = proprio(torch.from_numpy(data["fwd_proprio_raw"]), 256)
-        vis, prop = predictor(torch.from_numpy(data["fwd_z"]), torch.from_numpy(data["fwd_actions"]), feat)
+        vis, prop = predictor(
+            torch.from_numpy(data["fwd_z"]), torch.from_numpy(data["fwd_actions"]), feat
+        )
     assert np.abs(feat.numpy() - data["fwd_proprio_feat"]).max() <= 1e-5
     assert np.abs(vis.numpy() - data["fwd_pred_visual"]).max() <= 1e-5
     assert np.abs(prop.numpy() - data["fwd_pred_proprio"]).max() <= 1e-5
@@ -51,7 +56,12 @@ def test_unroll_and_l2_costs_match_official_code(models) -> None:
     with torch.no_grad():
         ctx_p = proprio(torch.from_numpy(data["ur_ctx_proprio_raw"]), 256)[:, 0]
         goal_p = proprio(torch.from_numpy(data["ur_goal_proprio_raw"]), 256)[:, 0]
-        vis, prop = unroll(predictor, torch.from_numpy(data["ur_ctx_visual"])[:, 0], ctx_p, torch.from_numpy(data["ur_actions"]))
+        vis, prop = unroll(
+            predictor,
+            torch.from_numpy(data["ur_ctx_visual"])[:, 0],
+            ctx_p,
+            torch.from_numpy(data["ur_actions"]),
+        )
         costs = official_l2(vis, prop, torch.from_numpy(data["ur_goal_visual"])[:, 0], goal_p, 0.1)
     assert vis.shape == (7, 5, 256, 384) and prop.shape == (7, 5, 256, 16)
     assert np.abs(vis[-1].numpy() - data["ur_visual_final"]).max() <= 1e-5
@@ -63,7 +73,16 @@ def test_unroll_and_l2_costs_match_official_code(models) -> None:
 
 def test_a_future_frame_does_not_change_an_earlier_prediction() -> None:
     torch.manual_seed(0)
-    config = AdaLNConfig(enc_dim=16, pred_dim=16, proprio_emb_dim=8, action_dim=4, proprio_dim=2, depth=2, num_heads=2, grid=(2, 2))
+    config = AdaLNConfig(
+        enc_dim=16,
+        pred_dim=16,
+        proprio_emb_dim=8,
+        action_dim=4,
+        proprio_dim=2,
+        depth=2,
+        num_heads=2,
+        grid=(2, 2),
+    )
     predictor = AdaLNPredictor(config).eval()
     z, a, p = torch.randn(1, 3, 4, 16), torch.randn(1, 3, 4), torch.randn(1, 3, 4, 8)
     with torch.no_grad():
@@ -88,4 +107,6 @@ def test_rope_uses_tiled_frequencies_and_interleaved_partners() -> None:
     torch.testing.assert_close(out[..., 0].item(), -np.sin(2 * 1.0), rtol=0, atol=1e-6)
     torch.testing.assert_close(out[..., 1].item(), float(np.cos(2 * omega1)), rtol=0, atol=1e-6)
     unrotated = torch.randn(1, 1, 1, 25)
-    torch.testing.assert_close(rope_3d(unrotated, torch.tensor([[3, 1, 2]]))[..., 24], unrotated[..., 24])
+    torch.testing.assert_close(
+        rope_3d(unrotated, torch.tensor([[3, 1, 2]]))[..., 24], unrotated[..., 24]
+    )

@@ -62,28 +62,39 @@ def test_store_of_the_smoke_build_verifies(smoke: Workflow) -> None:
 def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     """Nothing reruns when nothing changed; an edit reruns exactly the jobs whose code it is."""
     assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
-    pools = load_yaml(smoke.repo / "config.yaml")["scales"]["smoke"]["pools"]
+    config = load_yaml(smoke.repo / "config.yaml")
+    pools = config["scales"]["smoke"]["pools"]
     n_pools = {env: len(splits) for env, splits in pools.items()}
     total = sum(n_pools.values())
+    scored = config["scoring"]["envs"]  # one score job per env (test split), then the audit
+    models = {"train_encoder": len(scored), "train_predictor": len(scored)}
+    downstream_of_models = {"score": len(scored), "reproducibility": 1}
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
-        "src/arcbench/execution.py": {"candidate_costs": total},  # the last stage so far only
-        "src/arcbench/datasets.py": {"dataset": 4},
-        "src/arcbench/envs/wall.py": {
-            "dataset": 1,
-            "candidate_pool": n_pools["wall"],
-            "candidate_costs": n_pools["wall"],
-        },
+        "src/arcbench/objectives.py": downstream_of_models,  # the last stage so far only
+        "src/arcbench/execution.py": {"candidate_costs": total},  # costs feed no model or score
         "src/arcbench/envs/grids.py": {
             "candidate_pool": 2,
             "candidate_costs": 2,
         },  # umaze, fourrooms
+        "src/arcbench/models/train.py": {**models, **downstream_of_models},
+        "src/arcbench/envs/wall.py": {
+            "dataset": 1,
+            "candidate_pool": n_pools["wall"],
+            "candidate_costs": n_pools["wall"],
+            "train_encoder": 1,
+            "train_predictor": 1,
+            "score": 1,
+            "reproducibility": 1,
+        },
         "src/arcbench/runtime.py": {
             "fetch_checkpoint": 1,
             "dataset": 4,
             "candidate_pool": total,
             "candidate_costs": total,
+            **models,
+            **downstream_of_models,
         },
     }
     for module, expected in cases.items():
@@ -195,6 +206,8 @@ def test_rebuild_gives_byte_identical_artifacts(smoke: Workflow, tmp_path: Path)
         "results/candidates/pusht/test/costs.parquet",
         "results/candidates/metaworld/test/costs.parquet",
         "results/datasets/pointmaze/data.npz",
+        "results/models/wall/dinov2/predictor.pth",
+        "results/scores/wall/test/local/official_l2.parquet",
     ]
     wf = Workflow(repo=smoke.repo, workdir=tmp_path / "again", overlay=smoke.overlay)
     wf.workdir.mkdir()

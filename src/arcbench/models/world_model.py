@@ -68,8 +68,10 @@ class WorldModel:
         """Env-unit actions [C, T, a] -> normalised model actions [T / frameskip, C, frameskip * a]
         ("(f d)": the frameskip env actions of a chunk concatenated, f outer)."""
         c, t, a = actions.shape
-        chunks = torch.as_tensor(actions, dtype=torch.float32, device=self.device).reshape(
-            c, t // self.frameskip, self.frameskip * a
+        chunks = (
+            torch.from_numpy(np.array(actions, dtype=np.float32))
+            .to(self.device)
+            .reshape(c, t // self.frameskip, self.frameskip * a)
         )
         return ((chunks - self._act_mean) / self._act_std).transpose(0, 1)
 
