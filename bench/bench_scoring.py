@@ -58,7 +58,7 @@ def run() -> list[tuple[str, str, float, float, str]]:
         pq.read_table(io.BytesIO(b))
         for b in make_pool(PoolSpec("pusht", "test", (0,), 16, families, 30), 0, {})
     )
-    scorer = scorers.get("official_l2")
+    scorer = [scorers.get("official_l2")]
     batch = config["scoring"]["batch"]
     n = cands.num_rows
 

@@ -50,14 +50,14 @@ def test_batched_scores_equal_single_candidate_scores() -> None:
     torch.use_deterministic_algorithms(True)
     model, env = _model(), WallEnv()
     anchors, cands = _pool()
-    scorer = scorers.get("official_l2")
-    batched = scorers.score_with_model(model, env, anchors, cands, scorer, batch=512)
-    single = scorers.score_with_model(model, env, anchors, cands, scorer, batch=1)
-    np.testing.assert_allclose(batched, single, rtol=1e-6, atol=1e-7)
-    np.testing.assert_array_equal(
-        batched, scorers.score_with_model(model, env, anchors, cands, scorer, batch=512)
-    )
-    assert np.unique(np.round(batched, 8)).size > 1  # candidates are told apart
+    chosen = [scorers.get("official_l2"), scorers.get("repr_sim")]
+    batched = scorers.score_with_model(model, env, anchors, cands, chosen, batch=512)
+    single = scorers.score_with_model(model, env, anchors, cands, chosen, batch=1)
+    for name in ("official_l2", "repr_sim"):
+        np.testing.assert_allclose(batched[name], single[name], rtol=1e-6, atol=1e-7)
+    again = scorers.score_with_model(model, env, anchors, cands, chosen[:1], batch=512)
+    np.testing.assert_array_equal(batched["official_l2"], again["official_l2"])  # same batch: bitwise
+    assert np.unique(np.round(batched["official_l2"], 8)).size > 1  # candidates are told apart
 
 
 def test_score_table_records_scorer_class_and_model() -> None:

@@ -55,14 +55,15 @@ def score_with_model(
     env: Env,
     anchors: pa.Table,
     candidates: pa.Table,
-    scorer: Scorer,
+    scorer_list: list[Scorer],
     batch: int = 512,
     progress: Callable[[int], None] | None = None,
-) -> np.ndarray:
-    """Latent-objective score of every candidate row (in the table's order), batched over
-    anchors and candidates: context and goal observations are rendered from the anchors' states
-    and encoded once per anchor, then candidates are unrolled `batch` rows at a time."""
-    objective = OBJECTIVES[scorer.objective]
+) -> dict[str, np.ndarray]:
+    """Latent-objective scores of every candidate row (in the table's order) for each scorer,
+    batched over anchors and candidates: context and goal observations are rendered from the
+    anchors' states and encoded once per anchor, candidates are unrolled `batch` rows at a time,
+    and every objective is evaluated on the same unroll."""
+    objectives = {s.name: OBJECTIVES[s.objective] for s in scorer_list}
     starts = tables.list_column(anchors, "start")
     goals = tables.list_column(anchors, "goal")
     states = np.concatenate([starts, goals])
@@ -75,18 +76,15 @@ def score_with_model(
     horizon = int(candidates.schema.metadata[b"horizon"])
     actions = tables.list_column(candidates, "actions")
     actions = actions.reshape(len(actions), horizon, -1)
-    scores = np.empty(len(rows))
+    scores = {name: np.empty(len(rows)) for name in objectives}
     for lo in range(0, len(rows), batch):
         r = rows[lo : lo + batch]
-        cost = model.cost(
-            ctx_v[r],
-            ctx_p[r],
-            goal_v[r],
-            goal_p[r],
-            model.model_actions(actions[lo : lo + batch]),
-            objective,
+        vis, prop = model.final_latents(
+            ctx_v[r], ctx_p[r], model.model_actions(actions[lo : lo + batch])
         )
-        scores[lo : lo + batch] = cost.double().cpu().numpy()
+        for name, objective in objectives.items():
+            cost = objective(vis, prop, goal_v[r], goal_p[r], model.alpha)
+            scores[name][lo : lo + batch] = cost.double().cpu().numpy()
         if progress is not None:
             progress(len(r))
     return scores

@@ -25,12 +25,10 @@ with job(snakemake) as j:
         "predictor_sha256": sha256_file(snakemake.input.predictor),
         "encoder_sha256": sha256_file(snakemake.input.encoder),
     }
-    for name, path in zip(snakemake.params.scorers, snakemake.output, strict=True):
-        scorer = scorers.get(name)
-        with tqdm(
-            total=candidates.num_rows, desc=f"{name} candidates scored", mininterval=5.0
-        ) as bar:
-            scores = scorers.score_with_model(
-                model, env, anchors, candidates, scorer, settings["batch"], bar.update
-            )
-        j.write_bytes(path, scorers.score_table(candidates, scores, scorer, source))
+    chosen = [scorers.get(name) for name in snakemake.params.scorers]
+    with tqdm(total=candidates.num_rows, desc="candidates scored", mininterval=5.0) as bar:
+        scores = scorers.score_with_model(
+            model, env, anchors, candidates, chosen, settings["batch"], bar.update
+        )
+    for scorer, path in zip(chosen, snakemake.output, strict=True):
+        j.write_bytes(path, scorers.score_table(candidates, scores[scorer.name], scorer, source))

@@ -20,7 +20,6 @@ from arcbench.models.checkpoint import load_file, load_into, released_parts
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig, normalise_images
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
 from arcbench.models.rollout import unroll
-from arcbench.objectives import Objective
 
 
 @dataclass
@@ -76,18 +75,13 @@ class WorldModel:
         return ((chunks - self._act_mean) / self._act_std).transpose(0, 1)
 
     @torch.inference_mode()
-    def cost(
-        self,
-        ctx_v: torch.Tensor,
-        ctx_p: torch.Tensor,
-        goal_v: torch.Tensor,
-        goal_p: torch.Tensor,
-        actions: torch.Tensor,
-        objective: Objective,
-    ) -> torch.Tensor:
-        """Context/goal [B, N, *] (one row per candidate), model actions [H, B, A] -> cost [B]."""
+    def final_latents(
+        self, ctx_v: torch.Tensor, ctx_p: torch.Tensor, actions: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Context [B, N, *] (one row per candidate), model actions [H, B, A] -> the predicted
+        visual and proprio latents after the last action, [B, N, *] each."""
         vis, prop = unroll(self.predictor, ctx_v, ctx_p, actions, self.ctxt_window)
-        return objective(vis[-1], prop[-1], goal_v, goal_p, self.alpha)
+        return vis[-1], prop[-1]
 
 
 def load_world_model(
