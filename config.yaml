@@ -50,11 +50,11 @@ checkpoints:
 local_models:
   variant: dinov2 # the image-encoder (DINOv2-role) backbone
   encoder: {patch_size: 8, embed_dim: 96, depth: 4, num_heads: 4, mlp_ratio: 4.0}
-  predictor: {pred_dim: 96, proprio_emb_dim: 16, depth: 3, num_heads: 4, mlp_ratio: 4.0}
+  predictor: {pred_dim: 64, proprio_emb_dim: 16, depth: 2, num_heads: 4, mlp_ratio: 4.0}
   encoder_lr: 0.0015
   encoder_batch: 64
   predictor_lr: 0.001
-  predictor_batch: 64
+  predictor_batch: 32
   hist: 3 # frames of context in predictor training (num_hist)
   rollout_steps: 2 # JEPA-WM's multi-step rollout loss
 # Which pools are scored, by which latent objectives (all deployable).
@@ -113,7 +113,7 @@ envs:
 # splits) and anchors per seed. FourRooms pool seeds also pick the door layout.
 scales:
   smoke:
-    training: {encoder_steps: 20, predictor_epochs: 1}
+    training: {encoder_steps: 20, predictor_epochs: 1, undertraining_epochs: [2]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
       wall: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
@@ -127,7 +127,7 @@ scales:
       pusht: {trajectories: 8, length: 30}
       metaworld: {trajectories: 8, length: 30}
   default:
-    training: {encoder_steps: 400, predictor_epochs: 10}
+    training: {encoder_steps: 400, predictor_epochs: 10, undertraining_epochs: [1, 3, 30]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
       wall: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -141,7 +141,7 @@ scales:
       pusht: {trajectories: 400, length: 50}
       metaworld: {trajectories: 300, length: 50}
   paper:
-    training: {encoder_steps: 6000, predictor_epochs: 50}
+    training: {encoder_steps: 6000, predictor_epochs: 50, undertraining_epochs: [1, 5, 10, 25]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
       wall: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}

@@ -111,11 +111,16 @@ def dataset_outputs():
     ]
 
 
+# The encoder-swap variants: only the frozen backbone's pre-training changes.
+ENCODER_OBJECTIVES = {"dinov2": "image", "vjepa": "video", "random": "none"}
+
+
 def encoder_settings(wildcards):
     """Architecture and budget of one local encoder (the image size is the datasets')."""
     lm = config["local_models"]
     return {
         "arch": {**lm["encoder"], "img_size": config["envs"]["image_size"]},
+        "objective": ENCODER_OBJECTIVES[wildcards.variant],
         "steps": config["scales"][SCALE]["training"]["encoder_steps"],
         "batch": lm["encoder_batch"],
         "lr": lm["encoder_lr"],
@@ -125,11 +130,17 @@ def encoder_settings(wildcards):
 
 
 def predictor_settings(wildcards):
+    """Architecture and budget of one local predictor; the undertraining sweep sets its epochs."""
     lm = config["local_models"]
+    epochs = getattr(wildcards, "epochs", None)
     return {
         "encoder_arch": {**lm["encoder"], "img_size": config["envs"]["image_size"]},
         "arch": lm["predictor"],
-        "epochs": config["scales"][SCALE]["training"]["predictor_epochs"],
+        "epochs": (
+            int(epochs)
+            if epochs
+            else config["scales"][SCALE]["training"]["predictor_epochs"]
+        ),
         "batch": lm["predictor_batch"],
         "lr": lm["predictor_lr"],
         "hist": lm["hist"],
@@ -142,11 +153,25 @@ def predictor_settings(wildcards):
 MODEL = "local" if config["models"] == "local" else "official"
 
 
+def local_model(name):
+    """Model name -> (encoder variant, predictor file): `local` is the main local model,
+    `local_<variant>` an encoder-swap variant, `local_ep<N>` the undertraining sweep's
+    N-epoch predictor on the main encoder."""
+    variant, predictor = config["local_models"]["variant"], "predictor.pth"
+    suffix = name.removeprefix("local").removeprefix("_")
+    if suffix.startswith("ep"):
+        predictor = f"predictor_{suffix}.pth"
+    elif suffix:
+        variant = suffix
+    return variant, predictor
+
+
 def model_files(wildcards):
     """Encoder and predictor of the scored model: trained locally, or the fetched releases."""
-    if wildcards.model == "local":
-        base = f"results/models/{wildcards.env}/{config['local_models']['variant']}"
-        return {"encoder": f"{base}/encoder.pth", "predictor": f"{base}/predictor.pth"}
+    if wildcards.model.startswith("local"):
+        variant, predictor = local_model(wildcards.model)
+        base = f"results/models/{wildcards.env}/{variant}"
+        return {"encoder": f"{base}/encoder.pth", "predictor": f"{base}/{predictor}"}
     official = config["official"]
     return {
         "encoder": f"resources/checkpoints/{official['encoder']['checkpoint']}.pth",
@@ -206,15 +231,32 @@ def score_settings(wildcards):
     return settings
 
 
-def score_outputs():
-    """Every score table of the configured model source."""
+def score_outputs(models=None, envs=None):
+    """Every score table of the given models (default: the configured model source)."""
     sc = config["scoring"]
     return [
-        f"results/scores/{env}/{split}/{MODEL}/{scorer}.parquet"
-        for env in sc["envs"]
+        f"results/scores/{env}/{split}/{model}/{scorer}.parquet"
+        for model in (models or [MODEL])
+        for env in (envs or sc["envs"])
         for split in sc["splits"]
         for scorer in sc["scorers"]
     ]
+
+
+def variant_outputs():
+    """Encoder-swap and undertraining scores (local models only; not part of the main job)."""
+    if MODEL != "local":
+        return []
+    swap = [
+        f"local_{v}"
+        for v in ENCODER_OBJECTIVES
+        if v != config["local_models"]["variant"]
+    ]
+    sweep = [
+        f"local_ep{e}"
+        for e in config["scales"][SCALE]["training"]["undertraining_epochs"]
+    ]
+    return score_outputs(swap + sweep, envs=["pusht", "metaworld"])
 
 
 def reproducibility_tables(wildcards):
@@ -248,6 +290,29 @@ def reproducibility_inputs(wildcards):
     )
 
 
+def undertraining_entries(wildcards):
+    """The main predictor and every sweep predictor of Push-T and MetaWorld, on the test split."""
+    training = config["scales"][SCALE]["training"]
+    sweep = [(training["predictor_epochs"], "local")]
+    sweep += [(e, f"local_ep{e}") for e in training["undertraining_epochs"]]
+    return [
+        {
+            "env": env,
+            "epochs": epochs,
+            "scores": f"results/scores/{env}/test/{model}/official_l2.parquet",
+            "costs": f"results/candidates/{env}/test/costs.parquet",
+        }
+        for env in ("pusht", "metaworld")
+        for epochs, model in sweep
+    ]
+
+
+def undertraining_inputs(wildcards):
+    return sorted(
+        {e[k] for e in undertraining_entries(wildcards) for k in ("scores", "costs")}
+    )
+
+
 def pool_outputs():
     """Every pool and its costs at the configured scale."""
     return [
@@ -263,12 +328,14 @@ def all_targets():
         dataset_outputs()
         + pool_outputs()
         + score_outputs()
+        + variant_outputs()
         + ["results/audits/reproducibility.json"]
+        + (["results/tables/undertraining.csv"] if MODEL == "local" else [])
     )
 
 
 wildcard_constraints:
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
-    model="local|official",
-    variant="dinov2",
+    model="local|local_vjepa|local_random|local_ep[0-9]+|official",
+    variant="dinov2|vjepa|random",

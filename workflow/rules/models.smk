@@ -40,3 +40,12 @@ rule train_predictor:
         settings=predictor_settings,
     script:
         "../scripts/train_predictor.py"
+
+
+use rule train_predictor as train_predictor_epochs with:
+    output:
+        "results/models/{env}/{variant}/predictor_ep{epochs}.pth",
+    log:
+        "logs/train_predictor_epochs/{env}/{variant}/ep{epochs}.log",
+    benchmark:
+        "benchmarks/train_predictor_epochs/{env}/{variant}/ep{epochs}.tsv"

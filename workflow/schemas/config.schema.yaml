@@ -96,8 +96,13 @@ properties:
           training:
             type: object
             additionalProperties: false
-            required: [encoder_steps, predictor_epochs]
+            required: [encoder_steps, predictor_epochs, undertraining_epochs]
             properties:
+              undertraining_epochs:
+                description: predictor epochs of the undertraining control (besides predictor_epochs)
+                type: array
+                uniqueItems: true
+                items: {type: integer, minimum: 1}
               encoder_steps: {type: integer, minimum: 1}
               predictor_epochs: {type: integer, minimum: 1}
           datasets:
@@ -134,7 +139,7 @@ properties:
     additionalProperties: false
     required: [variant, encoder, predictor, encoder_lr, encoder_batch, predictor_lr, predictor_batch, hist, rollout_steps]
     properties:
-      variant: {enum: [dinov2]}
+      variant: {enum: [dinov2, vjepa, random]}
       encoder:
         type: object
         additionalProperties: false

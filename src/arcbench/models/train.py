@@ -3,7 +3,9 @@
 1. Encoder (the DINOv2 role): the DINOv2 module class at a small configuration, pre-trained with
    a masked-latent objective in the I-JEPA family: patches inside random blocks are replaced by
    the mask token in the student's input, a small head predicts the EMA teacher's (layer-normed)
-   tokens at those positions, and the EMA teacher is kept as the frozen encoder.
+   tokens at those positions, and the EMA teacher is kept as the frozen encoder. The encoder-swap
+   variants change only this step: a V-JEPA-role encoder pre-trained on clips with tube masks
+   (`pretrain_video_encoder`) and a random-init frozen control (`random_encoder`).
 2. Latents of the whole dataset are encoded once and cached.
 3. Predictor: the AdaLN predictor (same code as the official one, smaller) and its proprio
    encoder, trained on windows of `hist` frames with teacher forcing plus a multi-step rollout
@@ -116,6 +118,90 @@ def pretrain_encoder(
         if progress is not None:
             progress(1)
     return teacher.cpu().eval()
+
+
+def pretrain_video_encoder(
+    clips: np.ndarray,
+    config: ViTConfig,
+    steps: int,
+    batch: int,
+    lr: float,
+    seed: int,
+    progress: Progress = None,
+    device: str = "cpu",
+) -> DinoVisionTransformer:
+    """The V-JEPA role: the same frame encoder, pre-trained on two-frame clips with a
+    spatio-temporal masked-latent objective. The same block is masked in both frames (a tube),
+    and a small temporal head sees the student tokens of both frames with a frame embedding, so
+    predicting a masked token has to draw on the other frame. EMA target, as `pretrain_encoder`.
+
+    `clips` uint8 [T, F, H, W, 3]: consecutive model frames of each trajectory.
+    """
+    gen = torch.Generator().manual_seed(seed)
+    student = DinoVisionTransformer(config)
+    init_weights(student, gen)
+    teacher = copy.deepcopy(student).requires_grad_(False)
+    dim = config.embed_dim
+    layer = nn.TransformerEncoderLayer(
+        dim,
+        nhead=config.num_heads,
+        dim_feedforward=2 * dim,
+        batch_first=True,
+        norm_first=True,
+        dropout=0.0,
+    )
+    head = nn.ModuleDict(
+        {
+            "mix": nn.TransformerEncoder(layer, num_layers=1, enable_nested_tensor=False),
+            "out": nn.Linear(dim, dim),
+        }
+    )
+    frame_embed = nn.Parameter(torch.zeros(2, 1, dim))
+    init_weights(head, gen)
+    for module in (student, teacher, head):
+        module.to(device)
+    frame_embed = nn.Parameter(frame_embed.detach().to(device))
+    opt = torch.optim.AdamW(
+        [*student.parameters(), *head.parameters(), frame_embed], lr=lr, weight_decay=0.05
+    )
+    grid = config.img_size // config.patch_size
+    n_traj, n_frames = clips.shape[:2]
+    for step in range(steps):
+        traj = torch.randint(0, n_traj, (batch,), generator=gen).numpy()
+        first = torch.randint(0, n_frames - 1, (batch,), generator=gen).numpy()
+        pair = np.stack([clips[traj, first], clips[traj, first + 1]], axis=1)  # [B, 2, H, W, 3]
+        x = normalise_images(torch.from_numpy(pair.reshape(-1, *pair.shape[2:])).to(device))
+        masks = block_masks(batch, grid, gen).to(device).repeat_interleave(2, dim=0)  # a tube
+        with torch.no_grad():
+            target = F.layer_norm(teacher.patch_tokens(x), (dim,))
+        tokens = student.forward_features(x, masks=masks)["x_norm_patchtokens"]
+        tokens = tokens.reshape(batch, 2, -1, dim) + frame_embed[None]
+        mixed = head["mix"](tokens.reshape(batch, -1, dim)).reshape(batch * 2, -1, dim)
+        loss = F.mse_loss(head["out"](mixed)[masks], target[masks])
+        for group in opt.param_groups:
+            group["lr"] = (
+                lr
+                * min(1.0, (step + 1) / max(1, steps // 10))
+                * 0.5
+                * (1 + math.cos(math.pi * step / steps))
+            )
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        momentum = 1.0 - (1.0 - 0.996) * 0.5 * (1 + math.cos(math.pi * step / steps))
+        with torch.no_grad():
+            for t_param, s_param in zip(teacher.parameters(), student.parameters(), strict=True):
+                t_param.mul_(momentum).add_(s_param.detach(), alpha=1.0 - momentum)
+        if progress is not None:
+            progress(1)
+    return teacher.cpu().eval()
+
+
+def random_encoder(config: ViTConfig, seed: int) -> DinoVisionTransformer:
+    """The control: the same architecture at its random initialisation, frozen untrained."""
+    encoder = DinoVisionTransformer(config)
+    init_weights(encoder, torch.Generator().manual_seed(seed))
+    return encoder.eval()
 
 
 @torch.inference_mode()
