@@ -127,7 +127,7 @@ scales:
       pusht: {trajectories: 8, length: 30}
       metaworld: {trajectories: 8, length: 30}
   default:
-    training: {encoder_steps: 400, predictor_epochs: 10, undertraining_epochs: [1, 3, 30]}
+    training: {encoder_steps: 400, predictor_epochs: 6, undertraining_epochs: [1, 2, 20]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
       wall: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}

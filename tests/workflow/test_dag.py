@@ -66,19 +66,24 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     pools = config["scales"]["smoke"]["pools"]
     n_pools = {env: len(splits) for env, splits in pools.items()}
     total = sum(n_pools.values())
-    scored = config["scoring"]["envs"]  # one score job per env (test split), then the audit
-    models = {"train_encoder": len(scored), "train_predictor": len(scored)}
-    downstream_of_models = {"score": len(scored), "reproducibility": 1}
+    scored = config["scoring"]["envs"]  # one main local model and score job per env (test split)
+    training = config["scales"]["smoke"]["training"]
+    variants = 2 * (2 + len(training["undertraining_epochs"]))  # Push-T, MetaWorld: swaps + sweep
+    encoders = len(scored) + 2 * 2
+    models = {
+        "train_encoder": encoders,
+        "train_predictor": encoders,
+        "train_predictor_epochs": 2 * len(training["undertraining_epochs"]),
+    }
+    after_models = {"score": len(scored) + variants, "reproducibility": 1, "undertraining_table": 1}
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
-        "src/arcbench/objectives.py": downstream_of_models,  # the last stage so far only
-        "src/arcbench/execution.py": {"candidate_costs": total},  # costs feed no model or score
-        "src/arcbench/envs/grids.py": {
-            "candidate_pool": 2,
-            "candidate_costs": 2,
-        },  # umaze, fourrooms
-        "src/arcbench/models/train.py": {**models, **downstream_of_models},
+        "src/arcbench/metrics.py": {"undertraining_table": 1},  # the last stage only
+        "src/arcbench/objectives.py": after_models,
+        "src/arcbench/execution.py": {"candidate_costs": total, "undertraining_table": 1},
+        "src/arcbench/envs/grids.py": {"candidate_pool": 2, "candidate_costs": 2},  # umaze, fourrooms
+        "src/arcbench/models/train.py": {**models, **after_models},
         "src/arcbench/envs/wall.py": {
             "dataset": 1,
             "candidate_pool": n_pools["wall"],
@@ -94,7 +99,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "candidate_pool": total,
             "candidate_costs": total,
             **models,
-            **downstream_of_models,
+            **after_models,
         },
     }
     for module, expected in cases.items():

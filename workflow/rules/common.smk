@@ -186,7 +186,7 @@ def score_settings(wildcards):
         "batch": config["scoring"]["batch"],
         "source": (
             "trained locally in this DAG"
-            if wildcards.model == "local"
+            if wildcards.model.startswith("local")
             else "official release"
         ),
         "official": {

@@ -14,6 +14,7 @@ with job(snakemake) as j:
     env = make_env(spec.env, snakemake.params.env_settings)
     with tqdm(total=spec.trajectories, desc=f"{spec.env} trajectories", mininterval=2.0) as bar:
         data = generate(env, spec, snakemake.params.seed, bar.update)
+    env.close()
     stats = normalisation_stats(data, env.frameskip)
     j.write_bytes(snakemake.output.data, npz_bytes(data))
     j.write_bytes(

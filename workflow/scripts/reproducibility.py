@@ -22,9 +22,11 @@ with job(snakemake) as j:
             entry["encoder"], entry["predictor"], settings["official"], settings["device"]
         )
         env = make_env(entry["env"], snakemake.params.env_settings)
+        scorer = scorers.get(entry["scorer"])
         again = scorers.score_with_model(
-            model, env, anchors, candidates, scorers.get(entry["scorer"]), settings["batch"]
-        )
+            model, env, anchors, candidates, [scorer], settings["batch"]
+        )[scorer.name]
+        env.close()
         diff = float(np.abs(again - stored.column("score").to_numpy()).max())
         report.append({"scores": entry["scores"], "max_abs_diff": diff, "identical": diff == 0.0})
         print(f"{entry['scores']}: max abs difference {diff}")

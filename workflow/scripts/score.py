@@ -30,5 +30,6 @@ with job(snakemake) as j:
         scores = scorers.score_with_model(
             model, env, anchors, candidates, chosen, settings["batch"], bar.update
         )
+    env.close()
     for scorer, path in zip(chosen, snakemake.output, strict=True):
         j.write_bytes(path, scorers.score_table(candidates, scores[scorer.name], scorer, source))

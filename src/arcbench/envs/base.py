@@ -63,6 +63,11 @@ class Env(ABC):
     def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """The official success criterion, bool [N]."""
 
+    def close(self) -> None:
+        """Release renderer resources (an OpenGL context left to the garbage collector at
+        interpreter exit fails noisily); simulators without one have nothing to release."""
+        return None
+
 
 def wrap_angle(angle: np.ndarray) -> np.ndarray:
     """Map angles to (-pi, pi]."""
