@@ -66,6 +66,28 @@ def block_masks(
     return masks.reshape(batch, -1)
 
 
+def _step(opt: torch.optim.Optimizer, loss: torch.Tensor, lr: float, step: int, total: int) -> None:
+    """One optimiser step at a linear-warm-up (10 %) then cosine learning rate."""
+    for group in opt.param_groups:
+        group["lr"] = (
+            lr
+            * min(1.0, (step + 1) / max(1, total // 10))
+            * 0.5
+            * (1 + math.cos(math.pi * step / total))
+        )
+    opt.zero_grad(set_to_none=True)
+    loss.backward()
+    opt.step()
+
+
+@torch.no_grad()
+def _ema(teacher: nn.Module, student: nn.Module, step: int, total: int) -> None:
+    """EMA target update with the momentum rising 0.996 -> 1 on a cosine."""
+    momentum = 1.0 - (1.0 - 0.996) * 0.5 * (1 + math.cos(math.pi * step / total))
+    for t_param, s_param in zip(teacher.parameters(), student.parameters(), strict=True):
+        t_param.mul_(momentum).add_(s_param.detach(), alpha=1.0 - momentum)
+
+
 def pretrain_encoder(
     images: np.ndarray,
     config: ViTConfig,
@@ -101,20 +123,8 @@ def pretrain_encoder(
             target = F.layer_norm(teacher.patch_tokens(x), (dim,))
         pred = head(student.forward_features(x, masks=masks)["x_norm_patchtokens"])
         loss = F.mse_loss(pred[masks], target[masks])
-        for group in opt.param_groups:
-            group["lr"] = (
-                lr
-                * min(1.0, (step + 1) / max(1, steps // 10))
-                * 0.5
-                * (1 + math.cos(math.pi * step / steps))
-            )
-        opt.zero_grad(set_to_none=True)
-        loss.backward()
-        opt.step()
-        momentum = 1.0 - (1.0 - 0.996) * 0.5 * (1 + math.cos(math.pi * step / steps))
-        with torch.no_grad():
-            for t_param, s_param in zip(teacher.parameters(), student.parameters(), strict=True):
-                t_param.mul_(momentum).add_(s_param.detach(), alpha=1.0 - momentum)
+        _step(opt, loss, lr, step, steps)
+        _ema(teacher, student, step, steps)
         if progress is not None:
             progress(1)
     return teacher.cpu().eval()
@@ -178,20 +188,8 @@ def pretrain_video_encoder(
         tokens = tokens.reshape(batch, 2, -1, dim) + frame_embed[None]
         mixed = head["mix"](tokens.reshape(batch, -1, dim)).reshape(batch * 2, -1, dim)
         loss = F.mse_loss(head["out"](mixed)[masks], target[masks])
-        for group in opt.param_groups:
-            group["lr"] = (
-                lr
-                * min(1.0, (step + 1) / max(1, steps // 10))
-                * 0.5
-                * (1 + math.cos(math.pi * step / steps))
-            )
-        opt.zero_grad(set_to_none=True)
-        loss.backward()
-        opt.step()
-        momentum = 1.0 - (1.0 - 0.996) * 0.5 * (1 + math.cos(math.pi * step / steps))
-        with torch.no_grad():
-            for t_param, s_param in zip(teacher.parameters(), student.parameters(), strict=True):
-                t_param.mul_(momentum).add_(s_param.detach(), alpha=1.0 - momentum)
+        _step(opt, loss, lr, step, steps)
+        _ema(teacher, student, step, steps)
         if progress is not None:
             progress(1)
     return teacher.cpu().eval()
@@ -288,16 +286,7 @@ def train_predictor(
                     + F.mse_loss(last_v[:, 0], z[:, hist + r])
                     + F.mse_loss(last_p[:, 0], target_p[:, hist + r])
                 )
-            for group in opt.param_groups:
-                group["lr"] = (
-                    lr
-                    * min(1.0, (step + 1) / max(1, total // 10))
-                    * 0.5
-                    * (1 + math.cos(math.pi * step / total))
-                )
-            opt.zero_grad(set_to_none=True)
-            loss.backward()
-            opt.step()
+            _step(opt, loss, lr, step, total)
             step += 1
             if progress is not None:
                 progress(1)
