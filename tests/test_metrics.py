@@ -9,7 +9,13 @@ from arcbench.metrics import joined, per_anchor
 
 def _tables(scores: dict[int, list[float]], costs: dict[int, list[float]]):
     rows = [(a, c) for a in sorted(scores) for c in range(len(scores[a]))]
-    s = pa.table({"anchor_id": [a for a, _ in rows], "cand_id": [c for _, c in rows], "score": [scores[a][c] for a, c in rows]})
+    s = pa.table(
+        {
+            "anchor_id": [a for a, _ in rows],
+            "cand_id": [c for _, c in rows],
+            "score": [scores[a][c] for a, c in rows],
+        }
+    )
     k = pa.table(
         {
             "anchor_id": [a for a, _ in rows],

@@ -56,7 +56,9 @@ def test_batched_scores_equal_single_candidate_scores() -> None:
     for name in ("official_l2", "repr_sim"):
         np.testing.assert_allclose(batched[name], single[name], rtol=1e-6, atol=1e-7)
     again = scorers.score_with_model(model, env, anchors, cands, chosen[:1], batch=512)
-    np.testing.assert_array_equal(batched["official_l2"], again["official_l2"])  # same batch: bitwise
+    np.testing.assert_array_equal(
+        batched["official_l2"], again["official_l2"]
+    )  # same batch: bitwise
     assert np.unique(np.round(batched["official_l2"], 8)).size > 1  # candidates are told apart
 
 

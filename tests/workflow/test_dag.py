@@ -82,7 +82,10 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/metrics.py": {"undertraining_table": 1},  # the last stage only
         "src/arcbench/objectives.py": after_models,
         "src/arcbench/execution.py": {"candidate_costs": total, "undertraining_table": 1},
-        "src/arcbench/envs/grids.py": {"candidate_pool": 2, "candidate_costs": 2},  # umaze, fourrooms
+        "src/arcbench/envs/grids.py": {
+            "candidate_pool": 2,
+            "candidate_costs": 2,
+        },  # umaze, fourrooms
         "src/arcbench/models/train.py": {**models, **after_models},
         "src/arcbench/envs/wall.py": {
             "dataset": 1,

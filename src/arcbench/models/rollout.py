@@ -9,12 +9,11 @@ time-first, index 0 being the context itself.
 from __future__ import annotations
 
 import torch
-
-from arcbench.models.predictor_adaln import AdaLNPredictor
+from torch import nn
 
 
 def unroll(
-    predictor: AdaLNPredictor,
+    predictor: nn.Module,
     visual: torch.Tensor,
     proprio: torch.Tensor,
     actions: torch.Tensor,

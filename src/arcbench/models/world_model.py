@@ -1,6 +1,7 @@
 """A frozen world model as the audit uses it: encode observations, unroll candidates, score.
 
-One class serves local and official models: both are an encoder in DINOv2's layout plus a
+One class serves local and official models, and both predictor families (JEPA-WM's AdaLN and
+DINO-WM's ViT, selected by `arch.predictor.family`): an encoder in DINOv2's layout plus a
 predictor checkpoint in the released layout, with the normalisation statistics (the local
 dataset's, or the released `DATA_STATS` from config) and the planning settings (alpha,
 context window).
@@ -14,18 +15,20 @@ from typing import Any
 
 import numpy as np
 import torch
+from torch import nn
 
 from arcbench.errors import ConfigError
-from arcbench.models.checkpoint import load_file, load_into, released_parts
+from arcbench.models.checkpoint import CheckpointError, load_file, load_into, released_parts
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig, normalise_images
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
+from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
 from arcbench.models.rollout import unroll
 
 
 @dataclass
 class WorldModel:
     encoder: DinoVisionTransformer
-    predictor: AdaLNPredictor
+    predictor: nn.Module  # AdaLNPredictor or DinoWMPredictor: the same call
     proprio_encoder: ProprioEncoder
     stats: dict[str, list[float]]
     image_size: int
@@ -109,9 +112,25 @@ def load_world_model(
         )
     encoder = DinoVisionTransformer(ViTConfig(**arch["encoder"]))
     load_into(encoder, load_file(encoder_path), f"{encoder_path} (encoder)")
-    pred_cfg = AdaLNConfig.from_dict(arch["predictor"])
-    predictor = AdaLNPredictor(pred_cfg)
-    load_into(predictor, parts["predictor"], f"{predictor_path} ['predictor']")
+    dims = {k: v for k, v in arch["predictor"].items() if k != "family"}
+    predictor: nn.Module
+    if arch["predictor"].get("family", "adaln") == "dino_wm":
+        pred_cfg = DinoWMConfig(**{**dims, "grid": tuple(dims["grid"])})
+        predictor = DinoWMPredictor(pred_cfg)
+        load_into(predictor.predictor, parts["predictor"], f"{predictor_path} ['predictor']")
+        if "action_encoder" not in parts:
+            raise CheckpointError(
+                f"{predictor_path}: a DINO-WM checkpoint needs a top-level 'action_encoder'"
+            )
+        load_into(
+            predictor.action_encoder,
+            parts["action_encoder"],
+            f"{predictor_path} ['action_encoder']",
+        )
+    else:
+        pred_cfg = AdaLNConfig.from_dict(dims)
+        predictor = AdaLNPredictor(pred_cfg)
+        load_into(predictor, parts["predictor"], f"{predictor_path} ['predictor']")
     proprio = ProprioEncoder(pred_cfg.proprio_dim, pred_cfg.proprio_emb_dim)
     load_into(proprio, parts["proprio_encoder"], f"{predictor_path} ['proprio_encoder']")
     return WorldModel(
