@@ -80,7 +80,7 @@ def test_official_scoring_on_released_layouts(tmp_path: Path) -> None:
         src["url"]
         for node in tree["job"]["inputs"]
         if node["job"]
-        for src in node["job"]["sources"]
+        for src in node["job"].get("sources", [])
     }
     assert (upstream / "pt_jepa-wm.pth.tar").as_uri() in sources
 
@@ -105,7 +105,11 @@ def test_official_scoring_refuses_missing_data_stats(tmp_path: Path) -> None:
         "models": "official",
         "checkpoints": {
             "dinov2_vits14": {"url": (upstream / "enc.pth").as_uri(), "sha256": enc_sha},
-            "jepa_wm_metaworld": {"url": (upstream / "mw.pth.tar").as_uri(), "sha256": pred_sha},
+            "jepa_wm_metaworld": {
+                "url": (upstream / "mw.pth.tar").as_uri(),
+                "sha256": pred_sha,
+                "size": (upstream / "mw.pth.tar").stat().st_size,  # config pins the release's size
+            },
         },
         "official": {"encoder": {"depth": DEPTH}, "predictor": {"depth": DEPTH}},
         "scoring": {"envs": ["metaworld"]},
