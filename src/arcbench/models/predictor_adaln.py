@@ -58,26 +58,45 @@ def rope_frequencies(dim: int) -> torch.Tensor:
     return torch.cat([omega, omega])
 
 
-def rope_3d(x: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
-    """Rotate the first 3 * d dims of each head (d = head_dim // 3 rounded down to even) by
-    frame, row and column; the remaining dims pass through.
+def rope_tables(
+    positions: torch.Tensor, head_dim: int, dtype: torch.dtype
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """cos, signed sin [L, head_dim] and the partner permutation used by `rope_3d`, built once
+    per predictor call (every block and head shares them).
 
-    `x` [B, H, L, head_dim]; `positions` [L, 3] integer (frame, row, col), frames counted from
-    the start of the window. Element e of an axis chunk uses frequency omega[e mod d/2] and its
-    interleaved partner (-x[2j+1] for 2j, x[2j] for 2j+1): out = x cos + partner sin.
+    The first 3 * d dims (d = head_dim // 3 rounded down to even) rotate by frame, row and
+    column; the rest pass through (cos 1, sin 0).
     """
-    head_dim = x.shape[-1]
     d = (head_dim // 3) // 2 * 2
-    freqs = rope_frequencies(d).to(x.device)
-    parts = []
-    for axis in range(3):
-        chunk = x[..., axis * d : (axis + 1) * d]
-        angle = positions[:, axis, None].to(x.dtype) * freqs[None].to(x.dtype)  # [L, d]
-        pairs = chunk.reshape(*chunk.shape[:-1], d // 2, 2)
-        partner = torch.stack([-pairs[..., 1], pairs[..., 0]], dim=-1).reshape(chunk.shape)
-        parts.append(chunk * angle.cos() + partner * angle.sin())
-    parts.append(x[..., 3 * d :])
-    return torch.cat(parts, dim=-1)
+    freqs = rope_frequencies(d).to(positions.device)
+    angle = torch.cat(
+        [positions[:, axis, None].to(torch.float32) * freqs[None] for axis in range(3)], dim=1
+    )
+    cos = torch.ones(len(positions), head_dim, device=positions.device)
+    sin = torch.zeros(len(positions), head_dim, device=positions.device)
+    cos[:, : 3 * d], sin[:, : 3 * d] = angle.cos(), angle.sin()
+    # partner[2j] = -x[2j+1], partner[2j+1] = x[2j]: swap each pair, fold the sign into sin
+    perm = torch.arange(head_dim, device=positions.device)
+    perm[: 3 * d] = perm[: 3 * d].reshape(-1, 2).flip(-1).reshape(-1)
+    sign = torch.ones(head_dim, device=positions.device)
+    sign[0 : 3 * d : 2] = -1.0
+    return cos.to(dtype), (sin * sign).to(dtype), perm
+
+
+def rope_3d(
+    x: torch.Tensor,
+    positions: torch.Tensor,
+    tables: tuple[torch.Tensor, torch.Tensor, torch.Tensor] | None = None,
+) -> torch.Tensor:
+    """The reference's 3-D RoPE on `x` [B, H, L, head_dim]; `positions` [L, 3] integer
+    (frame, row, col), frames counted from the start of the window.
+
+    Within each axis chunk of d dims, element e uses frequency omega[e mod d/2] (the table is
+    tiled, not repeated per pair) and its interleaved partner (-x[2j+1] for 2j, x[2j] for
+    2j+1): out = x cos + partner sin. A textbook RoPE does not match.
+    """
+    cos, sin, perm = tables if tables is not None else rope_tables(positions, x.shape[-1], x.dtype)
+    return x * cos + x[..., perm] * sin
 
 
 def token_positions(
@@ -105,10 +124,15 @@ class RoPEAttention(nn.Module):
         self.qkv = nn.Linear(dim, 3 * dim, bias=True)
         self.proj = nn.Linear(dim, dim)
 
-    def forward(self, x: torch.Tensor, mask: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
+    def forward(
+        self,
+        x: torch.Tensor,
+        mask: torch.Tensor,
+        rope: tuple[torch.Tensor, torch.Tensor, torch.Tensor],
+    ) -> torch.Tensor:
         b, n, c = x.shape
         q, k, v = self.qkv(x).reshape(b, n, 3, self.heads, c // self.heads).permute(2, 0, 3, 1, 4)
-        q, k = rope_3d(q, positions), rope_3d(k, positions)
+        q, k = rope_3d(q, None, rope), rope_3d(k, None, rope)
         out = F.scaled_dot_product_attention(q, k, v, attn_mask=mask)
         return self.proj(out.transpose(1, 2).reshape(b, n, c))
 
@@ -123,14 +147,22 @@ class AdaLNBlock(nn.Module):
         self.adaLN_modulation = nn.Sequential(nn.SiLU(), nn.Linear(dim, 6 * dim))
 
     def forward(
-        self, x: torch.Tensor, cond: torch.Tensor, mask: torch.Tensor, positions: torch.Tensor
+        self,
+        x: torch.Tensor,
+        cond: torch.Tensor,
+        mask: torch.Tensor,
+        rope: tuple[torch.Tensor, torch.Tensor, torch.Tensor],
     ) -> torch.Tensor:
-        """x [B, T*N, D]; cond [B, T, D] (the embedded action of each frame)."""
-        n = x.shape[1] // cond.shape[1]
-        mod = self.adaLN_modulation(cond).repeat_interleave(n, dim=1)
+        """x [B, T*N, D]; cond [B, T, D] (the embedded action of each frame), broadcast over the
+        frame's N tokens without materialising the repeat."""
+        b, t = cond.shape[:2]
+        mod = self.adaLN_modulation(cond)[:, :, None]
         shift_msa, scale_msa, gate_msa, shift_mlp, scale_mlp, gate_mlp = mod.chunk(6, dim=-1)
-        x = x + gate_msa * self.attn(self.norm1(x) * (1 + scale_msa) + shift_msa, mask, positions)
-        return x + gate_mlp * self.mlp(self.norm2(x) * (1 + scale_mlp) + shift_mlp)
+        frames = x.reshape(b, t, -1, x.shape[-1])
+        h = (self.norm1(frames) * (1 + scale_msa) + shift_msa).reshape(x.shape)
+        frames = frames + gate_msa * self.attn(h, mask, rope).reshape(frames.shape)
+        frames = frames + gate_mlp * self.mlp(self.norm2(frames) * (1 + scale_mlp) + shift_mlp)
+        return frames.reshape(x.shape)
 
 
 class AdaLNPredictor(nn.Module):
@@ -158,8 +190,9 @@ class AdaLNPredictor(nn.Module):
         cond = self.action_encoder(actions)
         mask = frame_causal_mask(t, n, x.device)
         positions = token_positions(t, self.config.grid, x.device)
+        rope = rope_tables(positions, self.config.width // self.config.num_heads, x.dtype)
         for block in self.predictor_blocks:
-            x = block(x, cond, mask, positions)
+            x = block(x, cond, mask, rope)
         x = self.predictor_norm(x).reshape(b, t, n, -1)
         pred = self.config.pred_dim
         return self.predictor_proj(x[..., :pred]), x[..., pred:]
