@@ -65,6 +65,10 @@ scoring:
   batch: 512
   alpha: 0.1 # proprio weight of the objectives, as every released sim config
   ctxt_window: 2
+# Audit summaries: percentile bootstrap over anchors.
+audits:
+  level: 0.95
+  resamples: 10000
 # Official mode (models: official): the released checkpoints and their dims. DATA_STATS are the
 # released normalisation statistics per env dimension; only Push-T's action statistics are
 # known to this project (DINO-WM's pusht_dset.py); the rest stay null, and official scoring of

@@ -75,13 +75,15 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "train_predictor": encoders,
         "train_predictor_epochs": 2 * len(training["undertraining_epochs"]),
     }
-    after_models = {"score": len(scored) + variants, "reproducibility": 1, "undertraining_table": 1}
+    tables = {"undertraining_table": 1, "official_audits": 1}
+    after_models = {"score": len(scored) + variants, "reproducibility": 1, **tables}
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
-        "src/arcbench/metrics.py": {"undertraining_table": 1},  # the last stage only
+        "src/arcbench/metrics.py": tables,  # the last stage only
+        "src/arcbench/audits.py": {"official_audits": 1},
         "src/arcbench/objectives.py": after_models,
-        "src/arcbench/execution.py": {"candidate_costs": total, "undertraining_table": 1},
+        "src/arcbench/execution.py": {"candidate_costs": total, **tables},
         "src/arcbench/envs/grids.py": {
             "candidate_pool": 2,
             "candidate_costs": 2,

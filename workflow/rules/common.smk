@@ -313,6 +313,33 @@ def undertraining_inputs(wildcards):
     )
 
 
+def official_audits_entries(wildcards):
+    """Push-T and MetaWorld test pools scored by the configured model with the official L2."""
+    return [
+        {
+            "env": env,
+            "scores": f"results/scores/{env}/test/{MODEL}/official_l2.parquet",
+            "costs": f"results/candidates/{env}/test/costs.parquet",
+            "anchors": f"results/candidates/{env}/test/anchors.parquet",
+        }
+        for env in ("pusht", "metaworld")
+    ]
+
+
+def official_audits_inputs(wildcards):
+    return sorted(
+        {
+            e[k]
+            for e in official_audits_entries(wildcards)
+            for k in ("scores", "costs", "anchors")
+        }
+    )
+
+
+def audit_settings(wildcards):
+    return {**config["audits"], "seed": config["seed"]}
+
+
 def pool_outputs():
     """Every pool and its costs at the configured scale."""
     return [
@@ -331,6 +358,7 @@ def all_targets():
         + variant_outputs()
         + ["results/audits/reproducibility.json"]
         + (["results/tables/undertraining.csv"] if MODEL == "local" else [])
+        + ["results/tables/official_audits.csv"]
     )
 
 

@@ -15,3 +15,21 @@ rule undertraining_table:
         entries=undertraining_entries,
     script:
         "../scripts/undertraining_table.py"
+
+
+rule official_audits:
+    input:
+        official_audits_inputs,
+    output:
+        csv="results/tables/official_audits.csv",
+        tex="results/tables/official_audits.tex",
+    log:
+        "logs/official_audits/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("official_audits.py"),
+        entries=official_audits_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/official_audits.py"

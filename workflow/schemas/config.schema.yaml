@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits]
 properties:
   scale:
     description: which counts to use
@@ -168,6 +168,13 @@ properties:
       batch: {type: integer, minimum: 1}
       alpha: {type: number, minimum: 0}
       ctxt_window: {type: integer, minimum: 1}
+  audits:
+    type: object
+    additionalProperties: false
+    required: [level, resamples]
+    properties:
+      level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      resamples: {type: integer, minimum: 100}
   official:
     type: object
     additionalProperties: false

@@ -1,0 +1,40 @@
+"""Table 2: per environment, the audited model + scorer and its rankability summary."""
+
+from arcbench import tables
+from arcbench.audits import summarise, to_csv, to_tex
+from arcbench.provenance import job
+
+COLUMNS = [
+    ("env", "Environment"),
+    ("model", "Model + scorer"),
+    ("anchors", "Anchors"),
+    ("useful", "Useful"),
+    ("seeds_positive", "Seeds pos."),
+    ("regret", "Mean top-1 regret [95\\% CI]"),
+    ("wrong_rate", "Wrong rate"),
+    ("hit@1", "Hit@1"),
+]
+
+with job(snakemake) as j:
+    settings = snakemake.params.settings
+    rows = []
+    for entry in snakemake.params.entries:
+        scores = tables.read("scores", entry["scores"])
+        meta = {k.decode(): v.decode() for k, v in scores.schema.metadata.items()}
+        row = summarise(
+            scores,
+            tables.read("costs", entry["costs"]),
+            tables.read("anchors", entry["anchors"]),
+            settings["level"],
+            settings["resamples"],
+            settings["seed"],
+        )
+        model = f"{meta['model_name']} ({meta['model_source']}, predictor {meta['model_predictor_sha256'][:8]}) + {meta['scorer']}"
+        rows.append({"env": entry["env"], "model": model, **row})
+    j.write_bytes(snakemake.output.csv, to_csv(rows))
+    for row in rows:
+        row["regret"] = (
+            f"{row['mean_top1_regret']:.3f} [{row['regret_ci_low']:.3f}, {row['regret_ci_high']:.3f}]"
+        )
+    caption = "Generated-candidate scoring audits of the latent planning objective (model source named in each row)."
+    j.write_bytes(snakemake.output.tex, to_tex(rows, COLUMNS, caption))
