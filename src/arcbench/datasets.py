@@ -66,11 +66,17 @@ def generate(
     }
 
 
+def model_actions(actions: np.ndarray, frameskip: int) -> np.ndarray:
+    """Env actions [N, T, a] -> model actions [N, T / frameskip, frameskip * a] ("(f d)":
+    the env actions of a chunk concatenated, f outer), as the reference's dataset slicer."""
+    n, t, a = actions.shape
+    return actions.reshape(n, t // frameskip, frameskip * a)
+
+
 def normalisation_stats(data: dict[str, np.ndarray], frameskip: int) -> dict[str, list[float]]:
     """Per-dimension mean and std of model actions ("(f d)" chunks) and of proprio."""
-    actions = data["actions"]
-    n, t, a = actions.shape
-    chunks = actions.reshape(n, t // frameskip, frameskip * a).reshape(-1, frameskip * a)
+    chunks = model_actions(data["actions"], frameskip)
+    chunks = chunks.reshape(-1, chunks.shape[-1])
     proprio = data["proprio"].reshape(-1, data["proprio"].shape[-1])
     floor = 1e-6  # a constant dimension (e.g. MetaWorld's gripper) must not divide by zero
     return {

@@ -30,17 +30,15 @@ def execute_pool(
     """
     horizon = int(candidates.schema.metadata[b"horizon"])
     action_dim = int(candidates.schema.metadata[b"action_dim"])
-    anchor_ids = anchors.column("anchor_id").to_numpy()
     seeds = anchors.column("seed").to_numpy()
     starts = tables.list_column(anchors, "start")
     goals = tables.list_column(anchors, "goal")
-    row_of = {int(a): i for i, a in enumerate(anchor_ids)}
 
     cand_anchor = candidates.column("anchor_id").to_numpy()
     actions = tables.list_column(candidates, "actions").reshape(
         len(cand_anchor), horizon, action_dim
     )
-    rows = np.array([row_of[int(a)] for a in cand_anchor], dtype=np.int64)
+    rows = tables.anchor_rows(anchors, candidates)
     terminal = np.empty((len(cand_anchor), starts.shape[1]))
     cost = np.empty(len(cand_anchor))
     success = np.empty(len(cand_anchor), dtype=bool)

@@ -71,8 +71,7 @@ def score_with_model(
     p = model.proprio_features(env.proprio(states))
     n = len(starts)
     ctx_v, goal_v, ctx_p, goal_p = z[:n], z[n:], p[:n], p[n:]
-    row_of = {int(a): i for i, a in enumerate(anchors.column("anchor_id").to_numpy())}
-    rows = np.array([row_of[int(a)] for a in candidates.column("anchor_id").to_numpy()])
+    rows = tables.anchor_rows(anchors, candidates)
     horizon = int(candidates.schema.metadata[b"horizon"])
     actions = tables.list_column(candidates, "actions")
     actions = actions.reshape(len(actions), horizon, -1)
@@ -93,8 +92,7 @@ def score_with_model(
 def score_terminals(anchors: pa.Table, costs: pa.Table, scorer: Scorer) -> np.ndarray:
     """Diagnostic: distance from each executed terminal to the goal (reads `costs` by design)."""
     goals = tables.list_column(anchors, "goal")
-    row_of = {int(a): i for i, a in enumerate(anchors.column("anchor_id").to_numpy())}
-    rows = np.array([row_of[int(a)] for a in costs.column("anchor_id").to_numpy()])
+    rows = tables.anchor_rows(anchors, costs)
     delta = tables.list_column(costs, "terminal")[:, :2] - goals[rows, :2]
     if scorer.metric == "euclidean":
         return np.linalg.norm(delta, axis=1)

@@ -104,6 +104,12 @@ def read(kind: str, path: str | Path) -> pa.Table:
     return table
 
 
+def anchor_rows(anchors: pa.Table, table: pa.Table) -> np.ndarray:
+    """For each row of `table` (candidates, costs, scores), the row of its anchor in `anchors`."""
+    row_of = {int(a): i for i, a in enumerate(anchors.column("anchor_id").to_numpy())}
+    return np.array([row_of[int(a)] for a in table.column("anchor_id").to_numpy()], dtype=np.int64)
+
+
 def list_column(table: pa.Table, name: str) -> np.ndarray:
     """A list<float64> column of equal-length rows as a 2-D array [rows, length]."""
     col = table.column(name).combine_chunks()

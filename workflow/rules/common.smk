@@ -279,15 +279,14 @@ def reproducibility_tables(wildcards):
     return entries
 
 
+def entry_files(entries, keys):
+    """The distinct files named under `keys` in a list of per-table entries, sorted."""
+    return sorted({entry[key] for entry in entries for key in keys})
+
+
 def reproducibility_inputs(wildcards):
-    return sorted(
-        {
-            path
-            for entry in reproducibility_tables(wildcards)
-            for key, path in entry.items()
-            if key in ("scores", "anchors", "candidates", "encoder", "predictor")
-        }
-    )
+    keys = ("scores", "anchors", "candidates", "encoder", "predictor")
+    return entry_files(reproducibility_tables(wildcards), keys)
 
 
 def undertraining_entries(wildcards):
@@ -308,9 +307,7 @@ def undertraining_entries(wildcards):
 
 
 def undertraining_inputs(wildcards):
-    return sorted(
-        {e[k] for e in undertraining_entries(wildcards) for k in ("scores", "costs")}
-    )
+    return entry_files(undertraining_entries(wildcards), ("scores", "costs"))
 
 
 def official_audits_entries(wildcards):
@@ -327,13 +324,8 @@ def official_audits_entries(wildcards):
 
 
 def official_audits_inputs(wildcards):
-    return sorted(
-        {
-            e[k]
-            for e in official_audits_entries(wildcards)
-            for k in ("scores", "costs", "anchors")
-        }
-    )
+    keys = ("scores", "costs", "anchors")
+    return entry_files(official_audits_entries(wildcards), keys)
 
 
 def audit_settings(wildcards):

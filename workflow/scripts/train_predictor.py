@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from arcbench.datasets import model_actions
 from arcbench.models.checkpoint import load_file, save_bytes
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
 from arcbench.models.predictor_adaln import AdaLNConfig
@@ -23,15 +24,15 @@ with job(snakemake) as j:
     encoder.load_state_dict(load_file(snakemake.input.encoder))
     latents = encode_frames(encoder, data["images"], device=settings["device"])
     fs = stats["frameskip"]
-    n, t, a = data["actions"].shape
-    actions = (
-        data["actions"].reshape(n, t // fs, fs * a) - np.array(stats["action_mean"])
-    ) / np.array(stats["action_std"])
+    n = len(data["actions"])
+    actions = (model_actions(data["actions"], fs) - np.array(stats["action_mean"])) / np.array(
+        stats["action_std"]
+    )
     proprio = (data["proprio"] - np.array(stats["proprio_mean"])) / np.array(stats["proprio_std"])
     grid = settings["encoder_arch"]["img_size"] // settings["encoder_arch"]["patch_size"]
     config = AdaLNConfig(
         enc_dim=settings["encoder_arch"]["embed_dim"],
-        action_dim=fs * a,
+        action_dim=actions.shape[-1],
         proprio_dim=proprio.shape[-1],
         grid=(grid, grid),
         **settings["arch"],

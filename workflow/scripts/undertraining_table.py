@@ -1,11 +1,8 @@
 """The undertraining control: the predictor retrained for an epoch sweep, each variant scored
 on the same candidates; metrics over useful anchors."""
 
-import io
-
-import pandas as pd
-
 from arcbench import metrics, tables
+from arcbench.audits import to_csv
 from arcbench.provenance import job
 
 with job(snakemake) as j:
@@ -28,7 +25,5 @@ with job(snakemake) as j:
                 "hit@3": useful["hit@3"].mean(),
             }
         )
-    table = pd.DataFrame(rows).sort_values(["env", "predictor_epochs"])
-    buffer = io.StringIO()
-    table.to_csv(buffer, index=False, float_format="%.6g")
-    j.write_bytes(snakemake.output[0], buffer.getvalue().encode())
+    rows.sort(key=lambda r: (r["env"], r["predictor_epochs"]))
+    j.write_bytes(snakemake.output[0], to_csv(rows))
