@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pyarrow as pa
 
-from arcbench.audits import summarise, to_csv, to_tex
+from arcbench.audits import summarise
+from arcbench.report import to_csv, to_tex
 
 
 def _pool():

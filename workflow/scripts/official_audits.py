@@ -1,8 +1,9 @@
 """Table 2: per environment, the audited model + scorer and its rankability summary."""
 
 from arcbench import tables
-from arcbench.audits import summarise, to_csv, to_tex
+from arcbench.audits import summarise
 from arcbench.provenance import job
+from arcbench.report import to_csv, to_tex
 
 COLUMNS = [
     ("env", "Environment"),

@@ -2,8 +2,8 @@
 on the same candidates; metrics over useful anchors."""
 
 from arcbench import metrics, tables
-from arcbench.audits import to_csv
 from arcbench.provenance import job
+from arcbench.report import to_csv
 
 with job(snakemake) as j:
     rows = []
