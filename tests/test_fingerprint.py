@@ -72,6 +72,13 @@ def test_fingerprint_changes_with_imported_code_only(tmp_path: Path, fake_packag
 def test_real_fetch_script_closure() -> None:
     script = Path(__file__).resolve().parents[1] / "workflow" / "scripts" / "fetch_checkpoint.py"
     closure = fp.imported_closure(script)
-    assert {"arcbench.fetch", "arcbench.provenance", "arcbench.store", "arcbench.runtime"} <= set(
-        closure
-    )
+    assert {"arcbench.fetch", "arcbench.provenance"} <= set(closure)
+    # The walk stops at infrastructure: what provenance and tracing import serves the record.
+    assert "arcbench.roles" not in closure and "arcbench.tracing" not in closure
+
+
+def test_score_script_closure_has_the_computation() -> None:
+    script = Path(__file__).resolve().parents[1] / "workflow" / "scripts" / "score.py"
+    closure = set(fp.imported_closure(script))
+    assert {"arcbench.scorers", "arcbench.objectives", "arcbench.models.rollout"} <= closure
+    assert "arcbench.roles" not in closure

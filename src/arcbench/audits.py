@@ -9,9 +9,19 @@ from __future__ import annotations
 
 from typing import Any
 
+import pandas as pd
 import pyarrow as pa
 
 from arcbench import metrics, stats
+
+
+def anchor_metrics(scores: pa.Table, costs: pa.Table, anchors: pa.Table) -> pd.DataFrame:
+    """Per-anchor metrics of one score table, with each anchor's seed and strong-Mirage flag
+    (the pool is one env/split/case group)."""
+    per = metrics.per_anchor(metrics.joined(scores, costs))
+    per = per.merge(anchors.select(["anchor_id", "seed"]).to_pandas(), on="anchor_id", how="left")
+    per["strong_mirage"] = metrics.strong_mirage(per)
+    return per
 
 
 def summarise(
@@ -19,9 +29,13 @@ def summarise(
 ) -> dict[str, Any]:
     """One table row: counts, seeds positive, mean top-1 regret with its bootstrap CI, and the
     rank metrics, over the useful anchors."""
-    per = metrics.per_anchor(metrics.joined(scores, costs))
-    per = per.merge(anchors.select(["anchor_id", "seed"]).to_pandas(), on="anchor_id", how="left")
-    per["strong_mirage"] = metrics.strong_mirage(per)
+    return summarise_anchors(anchor_metrics(scores, costs, anchors), level, n_resamples, seed)
+
+
+def summarise_anchors(
+    per: pd.DataFrame, level: float, n_resamples: int, seed: int
+) -> dict[str, Any]:
+    """`summarise` from per-anchor metrics (`anchor_metrics`)."""
     useful = per[per["useful"]]
     if useful.empty:
         raise ValueError(
@@ -46,5 +60,22 @@ def summarise(
         "spearman": useful["spearman"].mean(),
         "spearman_undefined": int(useful["spearman"].isna().sum()),
         "ndcg": useful["ndcg"].mean(),
+        "strong_mirage_anchors": int(useful["strong_mirage"].sum()),
         "strong_mirage_rate": useful["strong_mirage"].mean(),
     }
+
+
+def model_label(scores: pa.Table) -> str:
+    """Who made a score table: model name, its source, the predictor's sha256 prefix, scorer."""
+    meta = {k.decode(): v.decode() for k, v in (scores.schema.metadata or {}).items()}
+    return (
+        f"{meta['model_name']} ({meta['model_source']}, predictor "
+        f"{meta['model_predictor_sha256'][:8]}) + {meta['scorer']}"
+    )
+
+
+def regret_cell(row: dict[str, Any]) -> str:
+    """`mean [lo, hi]` of a summary row, as the paper's tables print it."""
+    return (
+        f"{row['mean_top1_regret']:.3f} [{row['regret_ci_low']:.3f}, {row['regret_ci_high']:.3f}]"
+    )

@@ -14,7 +14,11 @@ workflow):
 - `arcbench.cli` - the command-line front end;
 - `arcbench.errors` - exception types and their messages;
 - `arcbench.fetch` - the downloader: its output is pinned by SHA-256 (or its hash recorded), so
-  a change to retry or resume logic cannot change the bytes it delivers.
+  a change to retry or resume logic cannot change the bytes it delivers;
+- `arcbench.tracing` - how the files a job opens are recorded for the leakage audit.
+
+The walk does not follow imports made by these modules either: what they use serves the record
+keeping (e.g. `arcbench.roles` for the trace), not the job's computation.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ INFRASTRUCTURE = frozenset(
         "arcbench.cli",
         "arcbench.errors",
         "arcbench.fetch",
+        "arcbench.tracing",
     }
 )
 
@@ -97,7 +102,7 @@ def imported_closure(script: str | os.PathLike[str], *extra_modules: str) -> lis
             continue
         seen.add(name)
         path = module_file(name)
-        if path is not None:
+        if path is not None and name not in INFRASTRUCTURE:
             todo.extend(sorted(_imported_modules(path, name) - seen))
     return sorted(seen)
 

@@ -63,7 +63,7 @@ def ndcg(cost_in_score_order: np.ndarray) -> float:
 
 def per_anchor(frame: pd.DataFrame, ks: tuple[int, ...] = (1, 3)) -> pd.DataFrame:
     """One row per anchor: useful, top1_regret, wrong, hit@k, rr, pairwise_acc, spearman,
-    ndcg, and the top-1 pick's cost rank (for `strong_mirage`)."""
+    ndcg, the top-1 pick (`top1_cand`) and its cost rank (for `strong_mirage`)."""
     rows = []
     for anchor_id, group in frame.groupby("anchor_id", sort=True):
         score_all, cost_all = group["score"].to_numpy(), group["true_cost"].to_numpy()
@@ -76,6 +76,7 @@ def per_anchor(frame: pd.DataFrame, ks: tuple[int, ...] = (1, 3)) -> pd.DataFram
             "anchor_id": anchor_id,
             "useful": bool(group["useful"].iloc[0]),
             "n_candidates": len(cost),
+            "top1_cand": int(group["cand_id"].to_numpy()[order[0]]),
             "top1_regret": regret,
             "wrong": regret > 0,
             "rr": 1.0 / (1 + int(np.flatnonzero(cost == best)[0])),

@@ -28,6 +28,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any, BinaryIO
 
+from arcbench import tracing
 from arcbench.atomicio import atomic_write_bytes, atomic_writer
 from arcbench.errors import ArcbenchError, NotAnArtifact
 from arcbench.store import Store, resolve_root, sha256_file
@@ -138,6 +139,17 @@ class Records:
         ]
         return sorted(found, key=lambda item: item[1]["end"], reverse=True)
 
+    def producer(self, path: str) -> tuple[str, dict[str, Any]]:
+        """The latest record that wrote the current bytes of `path` at that path."""
+        sha = sha256_file(path)
+        for rec_sha, record in self.producers(sha):
+            if any(o["path"] == path and o["sha256"] == sha for o in record["outputs"]):
+                return rec_sha, record
+        raise NotAnArtifact(
+            f"{path}: no run record in store {self.store.root} wrote these bytes (sha256 {sha}) "
+            "at this path; it was not produced by this workflow, or it was changed since"
+        )
+
     def latest(self) -> Iterator[tuple[str, dict[str, Any]]]:
         """The latest record of every job ever run."""
         if not self.runs_dir.is_dir():
@@ -227,6 +239,13 @@ class Job:
         return key
 
     # finishing
+    def opened(self, trace: Path) -> list[dict[str, Any]]:
+        """The workflow artifacts the job body opened, from its OS-level trace (see tracing)."""
+        tracing.mark_end()
+        paths = tracing.read_opens(trace)
+        own = set(self.outputs) | set(self._written.values())
+        return tracing.resolve(paths, Path.cwd(), self.store, Records(self.store).producers, own)
+
     def finish(self) -> dict[str, Any]:
         """Hash inputs and outputs, then save the record; every declared output must exist."""
         for out in self.outputs:
@@ -266,16 +285,25 @@ def _file_entry(path: str, sha: str | None = None) -> dict[str, Any]:
 def job(smk: Any) -> Iterator[Job]:
     """Run a rule's body as a recorded job; its log gets stdout, stderr and tqdm bars.
 
+    A rule with the param `trace: True` runs under strace, and its record lists every workflow
+    artifact the body opened (`opened`), for the leakage audit.
+
     On error the declared outputs are removed, so nothing half-made stays in `results/`; objects
     already put are complete by construction and become garbage for `arcbench store gc`.
     """
     from arcbench.runtime import configure_threads
 
     current = Job.from_snakemake(smk)
+    if current.params.get("trace"):
+        tracing.ensure_traced()  # re-executes this process under strace; returns once traced
     configure_threads(current.threads)
+    trace = tracing.active()
     with _redirect_to_log(current.log), current.store._lock(exclusive=False):
         try:
             yield current
+            if trace is not None:
+                current.extra["opened"] = current.opened(trace)
+                trace.unlink()
             current.finish()
         except BaseException:
             for out in current.outputs:

@@ -279,6 +279,19 @@ def reproducibility_tables(wildcards):
     return entries
 
 
+def leakage_file(model):
+    """The leakage audit a table built on `model`'s score tables depends on."""
+    return f"results/audits/leakage/{model}.json"
+
+
+def leakage_inputs(wildcards):
+    """The audited artifacts: one scope's score tables, or (no scope) every one in the DAG."""
+    scope = getattr(wildcards, "scope", None)
+    if scope is None:
+        return score_outputs() + variant_outputs()
+    return score_outputs([scope])
+
+
 def entry_files(entries, keys):
     """The distinct files named under `keys` in a list of per-table entries, sorted."""
     return sorted({entry[key] for entry in entries for key in keys})
@@ -307,25 +320,93 @@ def undertraining_entries(wildcards):
 
 
 def undertraining_inputs(wildcards):
-    return entry_files(undertraining_entries(wildcards), ("scores", "costs"))
+    models = ["local"] + [
+        f"local_ep{e}"
+        for e in config["scales"][SCALE]["training"]["undertraining_epochs"]
+    ]
+    return entry_files(undertraining_entries(wildcards), ("scores", "costs")) + [
+        leakage_file(m) for m in models
+    ]
+
+
+def pool_entries(envs, models, scorer="official_l2"):
+    """The test-split score table of each env x model with the pool files it is audited on."""
+    return [
+        {
+            "env": env,
+            "model": model,
+            "scores": f"results/scores/{env}/test/{model}/{scorer}.parquet",
+            "costs": f"results/candidates/{env}/test/costs.parquet",
+            "anchors": f"results/candidates/{env}/test/anchors.parquet",
+            "candidates": f"results/candidates/{env}/test/candidates.parquet",
+        }
+        for env in envs
+        for model in models
+    ]
+
+
+def audited_files(entries):
+    """A table's inputs: its entries' files plus the leakage audit of each model it reads."""
+    keys = ("scores", "costs", "anchors", "candidates")
+    models = sorted({entry["model"] for entry in entries})
+    return entry_files(entries, keys) + [leakage_file(m) for m in models]
 
 
 def official_audits_entries(wildcards):
     """Push-T and MetaWorld test pools scored by the configured model with the official L2."""
-    return [
-        {
-            "env": env,
-            "scores": f"results/scores/{env}/test/{MODEL}/official_l2.parquet",
-            "costs": f"results/candidates/{env}/test/costs.parquet",
-            "anchors": f"results/candidates/{env}/test/anchors.parquet",
-        }
-        for env in ("pusht", "metaworld")
-    ]
+    return pool_entries(("pusht", "metaworld"), [MODEL])
 
 
 def official_audits_inputs(wildcards):
-    keys = ("scores", "costs", "anchors")
-    return entry_files(official_audits_entries(wildcards), keys)
+    return audited_files(official_audits_entries(wildcards))
+
+
+def maze_mirage_entries(wildcards):
+    """PointMaze and Wall test pools scored by the configured model with the official L2."""
+    return pool_entries(("pointmaze", "wall"), [MODEL])
+
+
+def maze_mirage_inputs(wildcards):
+    return audited_files(maze_mirage_entries(wildcards))
+
+
+BACKBONES = {
+    "dinov2": "DINOv2-role image encoder (local)",
+    "vjepa": "V-JEPA-role video encoder (local)",
+    "random": "random-init frozen control (local)",
+}
+
+
+def backbone_model(variant):
+    """The model name of a local encoder-swap variant (the main variant is `local`)."""
+    return (
+        "local" if variant == config["local_models"]["variant"] else f"local_{variant}"
+    )
+
+
+def encoder_swap_entries(wildcards):
+    """Push-T and MetaWorld test pools scored by every local backbone variant."""
+    return [
+        {**entry, "backbone": variant, "label": BACKBONES[variant]}
+        for variant in ENCODER_OBJECTIVES
+        for entry in pool_entries(("pusht", "metaworld"), [backbone_model(variant)])
+    ]
+
+
+def encoder_swap_inputs(wildcards):
+    return audited_files(encoder_swap_entries(wildcards))
+
+
+# The paper's numbers, transcribed once (a committed file of the checkout).
+PAPER_NUMBERS = str(REPO / "workflow" / "data" / "paper_numbers.csv")
+
+
+def comparison_tables(wildcards=None):
+    """Our tables that the paper comparison reads, by the name the paper data file uses."""
+    names = ["official_audits", "maze_mirage"]
+    if MODEL == "local":
+        names.append("vjepa_encoder_swap")
+    return {name: f"results/tables/{name}.csv" for name in names}
 
 
 def audit_settings(wildcards):
@@ -348,9 +429,18 @@ def all_targets():
         + pool_outputs()
         + score_outputs()
         + variant_outputs()
-        + ["results/audits/reproducibility.json"]
+        + ["results/audits/reproducibility.json", "results/audits/leakage.json"]
         + (["results/tables/undertraining.csv"] if MODEL == "local" else [])
-        + ["results/tables/official_audits.csv"]
+        + ["results/tables/official_audits.csv", "results/tables/maze_mirage.csv"]
+        + (
+            [
+                "results/tables/vjepa_encoder_swap.csv",
+                "results/tables/family_decomposition.csv",
+            ]
+            if MODEL == "local"
+            else []
+        )
+        + ["results/tables/paper_comparison.csv"]
     )
 
 
@@ -359,3 +449,4 @@ wildcard_constraints:
     split="train|val|test",
     model="local|local_vjepa|local_random|local_ep[0-9]+|official",
     variant="dinov2|vjepa|random",
+    scope="local|local_vjepa|local_random|local_ep[0-9]+|official",

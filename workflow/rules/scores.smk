@@ -25,6 +25,7 @@ rule score:
         settings=score_settings,
         env_settings=env_settings,
         scorers=config["scoring"]["scorers"],
+        trace=True,  # record the files it opens, for the leakage audit
     script:
         "../scripts/score.py"
 

@@ -33,3 +33,73 @@ rule official_audits:
         settings=audit_settings,
     script:
         "../scripts/official_audits.py"
+
+
+rule maze_mirage:
+    input:
+        maze_mirage_inputs,
+    output:
+        csv="results/tables/maze_mirage.csv",
+        tex="results/tables/maze_mirage.tex",
+    log:
+        "logs/maze_mirage/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("maze_mirage.py"),
+        entries=maze_mirage_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/maze_mirage.py"
+
+
+rule vjepa_encoder_swap:
+    input:
+        encoder_swap_inputs,
+    output:
+        csv="results/tables/vjepa_encoder_swap.csv",
+        tex="results/tables/vjepa_encoder_swap.tex",
+    log:
+        "logs/vjepa_encoder_swap/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("vjepa_encoder_swap.py"),
+        entries=encoder_swap_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/vjepa_encoder_swap.py"
+
+
+rule family_decomposition:
+    input:
+        encoder_swap_inputs,
+    output:
+        csv="results/tables/family_decomposition.csv",
+        tex="results/tables/family_decomposition.tex",
+    log:
+        "logs/family_decomposition/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("family_decomposition.py"),
+        entries=encoder_swap_entries,
+    script:
+        "../scripts/family_decomposition.py"
+
+
+rule paper_comparison:
+    input:
+        unpack(comparison_tables),
+        paper=PAPER_NUMBERS,
+    output:
+        "results/tables/paper_comparison.csv",
+    log:
+        "logs/paper_comparison/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("paper_comparison.py"),
+        tables=comparison_tables(),
+    script:
+        "../scripts/paper_comparison.py"

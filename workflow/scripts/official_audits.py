@@ -1,7 +1,7 @@
 """Table 2: per environment, the audited model + scorer and its rankability summary."""
 
 from arcbench import tables
-from arcbench.audits import summarise
+from arcbench.audits import model_label, regret_cell, summarise
 from arcbench.provenance import job
 from arcbench.report import to_csv, to_tex
 
@@ -21,7 +21,6 @@ with job(snakemake) as j:
     rows = []
     for entry in snakemake.params.entries:
         scores = tables.read("scores", entry["scores"])
-        meta = {k.decode(): v.decode() for k, v in scores.schema.metadata.items()}
         row = summarise(
             scores,
             tables.read("costs", entry["costs"]),
@@ -30,12 +29,9 @@ with job(snakemake) as j:
             settings["resamples"],
             settings["seed"],
         )
-        model = f"{meta['model_name']} ({meta['model_source']}, predictor {meta['model_predictor_sha256'][:8]}) + {meta['scorer']}"
-        rows.append({"env": entry["env"], "model": model, **row})
+        rows.append({"env": entry["env"], "model": model_label(scores), **row})
     j.write_bytes(snakemake.output.csv, to_csv(rows))
     for row in rows:
-        row["regret"] = (
-            f"{row['mean_top1_regret']:.3f} [{row['regret_ci_low']:.3f}, {row['regret_ci_high']:.3f}]"
-        )
+        row["regret"] = regret_cell(row)
     caption = "Generated-candidate scoring audits of the latent planning objective (model source named in each row)."
     j.write_bytes(snakemake.output.tex, to_tex(rows, COLUMNS, caption))

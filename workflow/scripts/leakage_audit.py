@@ -1,0 +1,24 @@
+"""Leakage audit of the jobs behind a set of score tables (and, later, probe outputs): their
+declared inputs and the files they opened at the OS level hold no forbidden costs artifact."""
+
+import json
+
+import pyarrow.parquet as pq
+
+from arcbench.leakage import Audited, LeakDetected, audit, describe
+from arcbench.provenance import Records, job
+
+with job(snakemake) as j:
+    records = Records(j.store)
+    audited = []
+    for path in snakemake.input:
+        rec_sha, record = records.producer(path)
+        metadata = pq.read_schema(path).metadata or {}
+        klass = metadata.get(b"scorer_class", b"").decode() or None
+        audited.append(Audited(path, rec_sha, record, klass))
+    report = {"scope": snakemake.wildcards.get("scope", "all"), **audit(audited)}
+    text = json.dumps(report, indent=2, sort_keys=True) + "\n"
+    print(text)
+    if not report["ok"]:
+        raise LeakDetected(f"{len(report['leaks'])} leak(s):\n" + describe(report["leaks"]))
+    j.write_bytes(snakemake.output[0], text.encode())

@@ -1,0 +1,14 @@
+"""Every cell the paper reports in the audit tables, the paper's number next to ours."""
+
+import pandas as pd
+
+from arcbench.comparison import compare, read_paper
+from arcbench.provenance import job
+from arcbench.report import to_csv
+
+with job(snakemake) as j:
+    ours = {name: pd.read_csv(path) for name, path in snakemake.params.tables.items()}
+    j.write_bytes(
+        snakemake.output[0],
+        to_csv(compare(read_paper(snakemake.input.paper), ours).to_dict("records")),
+    )
