@@ -11,8 +11,10 @@ from typing import Any
 
 import pandas as pd
 import pyarrow as pa
+import pyarrow.compute as pc
 
-from arcbench import metrics, stats
+from arcbench import metrics, stats, tables
+from arcbench.errors import ArcbenchError
 
 
 def anchor_metrics(scores: pa.Table, costs: pa.Table, anchors: pa.Table) -> pd.DataFrame:
@@ -79,3 +81,32 @@ def regret_cell(row: dict[str, Any]) -> str:
     return (
         f"{row['mean_top1_regret']:.3f} [{row['regret_ci_low']:.3f}, {row['regret_ci_high']:.3f}]"
     )
+
+
+def user_scores(path: str, costs: pa.Table) -> tuple[pa.Table, pa.Table]:
+    """A user's score table checked against a pool: the declared columns, known anchors, and
+    every candidate of each scored anchor (errors name the file, column, anchor or candidate).
+    Returns the scores and the costs of the scored anchors."""
+    scores = tables.read("scores", path)
+    pool = costs.select(["anchor_id", "cand_id"]).to_pandas()
+    given = scores.select(["anchor_id", "cand_id"]).to_pandas()
+    unknown = sorted(set(given["anchor_id"]) - set(pool["anchor_id"]))
+    if unknown:
+        raise ArcbenchError(
+            f"{path}: anchor_id {unknown[:5]} not in the pool ({len(unknown)} unknown); "
+            f"the pool has anchor_id {int(pool['anchor_id'].min())}..{int(pool['anchor_id'].max())}"
+        )
+    if given.duplicated().any():
+        dup = given[given.duplicated()].iloc[0].to_dict()
+        raise ArcbenchError(f"{path}: candidate {dup} is scored more than once")
+    scored = pool[pool["anchor_id"].isin(set(given["anchor_id"]))]
+    missing = scored.merge(given, how="left", indicator=True).query("_merge == 'left_only'")
+    if len(missing):
+        first = missing.iloc[0]
+        raise ArcbenchError(
+            f"{path}: anchor {int(first['anchor_id'])} has no score for cand_id "
+            f"{int(first['cand_id'])} ({len(missing)} candidates of scored anchors unscored); "
+            "every candidate of a scored anchor needs a score"
+        )
+    keep = pc.is_in(costs.column("anchor_id"), value_set=scores.column("anchor_id"))
+    return scores, costs.filter(keep)

@@ -1,4 +1,4 @@
-"""The `arcbench` command: store maintenance and lineage inspection.
+"""The `arcbench` command: store maintenance, lineage inspection and auditing your own scores.
 
 Exit codes: 0 success, 1 a check failed (e.g. corrupt objects found), 2 bad input (a path that
 is not an artifact, a malformed config).
@@ -101,6 +101,32 @@ def cmd_lock_issue(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_audit(args: argparse.Namespace) -> int:
+    from arcbench import tables
+    from arcbench.audits import anchor_metrics, summarise_anchors, user_scores
+    from arcbench.report import to_csv
+
+    pool = Path(args.results) / "candidates" / args.env / args.split
+    if not pool.is_dir():
+        raise ArcbenchError(
+            f"{pool}: no stored pool for env '{args.env}', split '{args.split}' "
+            f"(build it first: snakemake {pool}/costs.parquet)"
+        )
+    costs = tables.read("costs", pool / "costs.parquet")
+    scores, costs = user_scores(args.scores, costs)
+    per = anchor_metrics(scores, costs, tables.read("anchors", pool / "anchors.parquet"))
+    row = summarise_anchors(per, args.level, args.resamples, args.seed)
+    row = {"scores": args.scores, "env": args.env, "split": args.split, **row}
+    out = Path(args.out or Path(args.scores).with_suffix(".audit.csv").name)
+    out.write_bytes(to_csv([row]))
+    width = max(len(k) for k in row)
+    for key, value in row.items():
+        shown = f"{value:.4f}" if isinstance(value, float) else value
+        print(f"{key:<{width}}  {shown}")
+    print(f"written: {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="arcbench", description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -157,6 +183,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     issue.add_argument("--locks", help="lock folder (default: config `locks:`)")
     issue.set_defaults(func=cmd_lock_issue)
+
+    aud = sub.add_parser(
+        "audit", help="audit your own score table against a stored pool's candidates and costs"
+    )
+    aud.add_argument(
+        "--scores", required=True, help="parquet: anchor_id, cand_id, score (lower = preferred)"
+    )
+    aud.add_argument("--env", required=True)
+    aud.add_argument("--split", default="test")
+    aud.add_argument("--results", default="results", help="the workflow's results folder")
+    aud.add_argument("--out", help="CSV to write (default: <scores stem>.audit.csv here)")
+    aud.add_argument("--level", type=float, default=0.95, help="bootstrap CI level")
+    aud.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples")
+    aud.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    aud.set_defaults(func=cmd_audit)
     return parser
 
 

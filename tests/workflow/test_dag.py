@@ -75,13 +75,33 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "train_predictor": encoders,
         "train_predictor_epochs": 2 * len(training["undertraining_epochs"]),
     }
-    tables = {"undertraining_table": 1, "official_audits": 1}
-    after_models = {"score": len(scored) + variants, "reproducibility": 1, **tables}
+    tables = {
+        name: 1
+        for name in (
+            "undertraining_table",
+            "official_audits",
+            "maze_mirage",
+            "vjepa_encoder_swap",
+            "family_decomposition",
+            "paper_comparison",
+        )
+    }
+    scopes = 3 + len(training["undertraining_epochs"])  # local, local_vjepa, local_random, sweep
+    leakage = {"leakage_audit": scopes, "leakage_audit_all": 1}
+    after_models = {"score": len(scored) + variants, "reproducibility": 1, **leakage, **tables}
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
         "src/arcbench/metrics.py": tables,  # the last stage only
-        "src/arcbench/audits.py": {"official_audits": 1},
+        "src/arcbench/audits.py": {k: 1 for k in tables if k != "undertraining_table"},
+        "src/arcbench/decomposition.py": {
+            "vjepa_encoder_swap": 1,
+            "family_decomposition": 1,
+            "paper_comparison": 1,
+        },
+        "src/arcbench/comparison.py": {"paper_comparison": 1},
+        "src/arcbench/leakage.py": {**leakage, **tables},
+        "src/arcbench/tracing.py": {},  # infrastructure: how opens are recorded
         "src/arcbench/objectives.py": after_models,
         "src/arcbench/execution.py": {"candidate_costs": total, **tables},
         "src/arcbench/envs/grids.py": {
@@ -97,9 +117,11 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "train_predictor": 1,
             "score": 1,
             "reproducibility": 1,
+            "leakage_audit": 1,  # scope local
+            "leakage_audit_all": 1,
+            **tables,  # every table reads the audit of scope local
         },
-        "src/arcbench/runtime.py": {
-            "fetch_checkpoint": 1,
+        "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via provenance
             "dataset": 4,
             "candidate_pool": total,
             "candidate_costs": total,

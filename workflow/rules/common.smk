@@ -243,6 +243,10 @@ def score_outputs(models=None, envs=None):
     ]
 
 
+# The envs of the encoder-swap and undertraining controls (the paper's Push-T and MetaWorld).
+VARIANT_ENVS = ["pusht", "metaworld"]
+
+
 def variant_outputs():
     """Encoder-swap and undertraining scores (local models only; not part of the main job)."""
     if MODEL != "local":
@@ -256,7 +260,7 @@ def variant_outputs():
         f"local_ep{e}"
         for e in config["scales"][SCALE]["training"]["undertraining_epochs"]
     ]
-    return score_outputs(swap + sweep, envs=["pusht", "metaworld"])
+    return score_outputs(swap + sweep, envs=VARIANT_ENVS)
 
 
 def reproducibility_tables(wildcards):
@@ -289,7 +293,7 @@ def leakage_inputs(wildcards):
     scope = getattr(wildcards, "scope", None)
     if scope is None:
         return score_outputs() + variant_outputs()
-    return score_outputs([scope])
+    return score_outputs([scope], envs=None if scope == MODEL else VARIANT_ENVS)
 
 
 def entry_files(entries, keys):
@@ -314,7 +318,7 @@ def undertraining_entries(wildcards):
             "scores": f"results/scores/{env}/test/{model}/official_l2.parquet",
             "costs": f"results/candidates/{env}/test/costs.parquet",
         }
-        for env in ("pusht", "metaworld")
+        for env in VARIANT_ENVS
         for epochs, model in sweep
     ]
 
@@ -389,7 +393,7 @@ def encoder_swap_entries(wildcards):
     return [
         {**entry, "backbone": variant, "label": BACKBONES[variant]}
         for variant in ENCODER_OBJECTIVES
-        for entry in pool_entries(("pusht", "metaworld"), [backbone_model(variant)])
+        for entry in pool_entries(VARIANT_ENVS, [backbone_model(variant)])
     ]
 
 

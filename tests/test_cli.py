@@ -1,0 +1,78 @@
+"""`arcbench audit`: a user's score table against a stored pool, and its input errors."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from arcbench import tables
+from arcbench.cli import main
+
+
+def _stored_pool(results: Path) -> None:
+    """A 2-anchor x 3-candidate Wall test pool, as the workflow stores it."""
+    pool = results / "candidates" / "wall" / "test"
+    pool.mkdir(parents=True)
+    anchors = {"env": ["wall"] * 2, "split": ["test"] * 2, "seed": [0, 0], "anchor_id": [0, 1],
+               "start": [[0.0, 0.0]] * 2, "goal": [[1.0, 1.0]] * 2}  # fmt: skip
+    costs = {"anchor_id": [0, 0, 0, 1, 1, 1], "cand_id": [0, 1, 2] * 2,
+             "terminal": [[0.0, 0.0]] * 6, "true_cost": [0.0, 1.0, 2.0, 2.0, 1.0, 0.0],
+             "success": [False] * 6, "useful": [True] * 6}  # fmt: skip
+    (pool / "anchors.parquet").write_bytes(tables.to_bytes("anchors", anchors))
+    (pool / "costs.parquet").write_bytes(tables.to_bytes("costs", costs))
+
+
+def _scores(path: Path, anchor_ids: list[int], cand_ids: list[int], score: list[float]) -> str:
+    pq.write_table(pa.table({"anchor_id": anchor_ids, "cand_id": cand_ids, "score": score}), path)
+    return str(path)
+
+
+def test_audit_prints_and_writes_the_metrics(tmp_path: Path, capsys) -> None:
+    _stored_pool(tmp_path / "results")
+    # anchor 0 ranked perfectly, anchor 1 inverted (regret 2)
+    scores = _scores(
+        tmp_path / "mine.parquet", [0, 0, 0, 1, 1, 1], [0, 1, 2] * 2, [1.0, 2.0, 3.0] * 2
+    )
+    out = tmp_path / "mine.csv"
+    args = ["audit", "--scores", scores, "--env", "wall", "--results", str(tmp_path / "results")]
+    assert main([*args, "--out", str(out), "--resamples", "200"]) == 0
+    printed = capsys.readouterr().out
+    assert "mean_top1_regret       1.0000" in printed and "hit@1                  0.5000" in printed
+    row = out.read_text().splitlines()
+    header, values = row[0].split(","), row[1].split(",")
+    assert dict(zip(header, values, strict=True))["wrong_rate"] == "0.5"
+
+
+@pytest.mark.parametrize(
+    ("anchor_ids", "cand_ids", "message"),
+    [
+        ([0, 0, 0, 7], [0, 1, 2, 0], r"anchor_id \[7\] not in the pool"),
+        ([0, 0], [0, 1], "anchor 0 has no score for cand_id 2"),
+        ([0, 0, 0, 0], [0, 1, 2, 2], "scored more than once"),
+    ],
+)
+def test_audit_input_errors_name_the_problem(
+    tmp_path: Path, capsys, anchor_ids: list[int], cand_ids: list[int], message: str
+) -> None:
+    _stored_pool(tmp_path / "results")
+    scores = _scores(tmp_path / "s.parquet", anchor_ids, cand_ids, [0.0] * len(anchor_ids))
+    args = ["audit", "--scores", scores, "--env", "wall", "--results", str(tmp_path / "results")]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert scores in err
+    assert re.search(message, err), err
+
+
+def test_audit_names_a_missing_column_and_a_missing_pool(tmp_path: Path, capsys) -> None:
+    _stored_pool(tmp_path / "results")
+    path = tmp_path / "s.parquet"
+    pq.write_table(pa.table({"anchor_id": [0], "cand_id": [0]}), path)
+    base = ["audit", "--scores", str(path), "--results", str(tmp_path / "results")]
+    assert main([*base, "--env", "wall"]) == 2
+    assert "has no column 'score'" in capsys.readouterr().err
+    assert main([*base, "--env", "pusht"]) == 2
+    assert "no stored pool for env 'pusht'" in capsys.readouterr().err
