@@ -86,8 +86,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "paper_comparison",
         )
     }
-    scopes = 3 + len(training["undertraining_epochs"])  # local, local_vjepa, local_random, sweep
-    leakage = {"leakage_audit": scopes, "leakage_audit_all": 1}
+    leakage = {"leakage_audit": len(scored) + variants, "leakage_audit_all": 1}  # per score job
     after_models = {"score": len(scored) + variants, "reproducibility": 1, **leakage, **tables}
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
@@ -117,9 +116,10 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "train_predictor": 1,
             "score": 1,
             "reproducibility": 1,
-            "leakage_audit": 1,  # scope local
+            "leakage_audit": 1,
             "leakage_audit_all": 1,
-            **tables,  # every table reads the audit of scope local
+            "maze_mirage": 1,  # the tables that read Wall's scores
+            "paper_comparison": 1,
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via provenance
             "dataset": 4,

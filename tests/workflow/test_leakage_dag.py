@@ -36,7 +36,7 @@ def test_tables_trace_to_checkpoints_pools_and_the_leakage_audit(smoke: Workflow
 
     walk(json.loads(proc.stdout))
     for path in (
-        "results/audits/leakage/local.json",
+        "results/audits/leakage/local/pusht.json",
         "results/models/pusht/dinov2/predictor.pth",
         "results/models/pusht/dinov2/encoder.pth",
         "results/candidates/pusht/test/candidates.parquet",
@@ -63,9 +63,9 @@ def test_a_scorer_that_reads_held_out_costs_stops_the_tables(
     wf = Workflow(repo=repo, workdir=work, overlay=smoke.overlay)
     proc = wf.snakemake("results/tables/maze_mirage.csv", check=False)
     assert proc.returncode != 0
-    log = (work / "logs" / "leakage_audit" / "local.log").read_text()
+    log = (work / "logs" / "leakage_audit" / "local" / "wall.log").read_text()
     assert (
         "leak (dynamic): job score[env=wall,model=local,split=test] read "
         "results/candidates/wall/test/costs.parquet, the costs of wall/test"
     ) in log
-    assert not table.exists() and not (work / "results/audits/leakage/local.json").exists()
+    assert not table.exists() and not (work / "results/audits/leakage/local/wall.json").exists()

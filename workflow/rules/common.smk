@@ -283,17 +283,17 @@ def reproducibility_tables(wildcards):
     return entries
 
 
-def leakage_file(model):
-    """The leakage audit a table built on `model`'s score tables depends on."""
-    return f"results/audits/leakage/{model}.json"
+def leakage_file(model, env):
+    """The leakage audit of the score job of `model` on `env`'s pools; a table that reads
+    those score tables depends on it."""
+    return f"results/audits/leakage/{model}/{env}.json"
 
 
 def leakage_inputs(wildcards):
-    """The audited artifacts: one scope's score tables, or (no scope) every one in the DAG."""
-    scope = getattr(wildcards, "scope", None)
-    if scope is None:
+    """The audited artifacts: one model x env's score tables, or every one in the DAG."""
+    if not hasattr(wildcards, "model"):
         return score_outputs() + variant_outputs()
-    return score_outputs([scope], envs=None if scope == MODEL else VARIANT_ENVS)
+    return score_outputs([wildcards.model], envs=[wildcards.env])
 
 
 def entry_files(entries, keys):
@@ -315,6 +315,7 @@ def undertraining_entries(wildcards):
         {
             "env": env,
             "epochs": epochs,
+            "model": model,
             "scores": f"results/scores/{env}/test/{model}/official_l2.parquet",
             "costs": f"results/candidates/{env}/test/costs.parquet",
         }
@@ -324,13 +325,8 @@ def undertraining_entries(wildcards):
 
 
 def undertraining_inputs(wildcards):
-    models = ["local"] + [
-        f"local_ep{e}"
-        for e in config["scales"][SCALE]["training"]["undertraining_epochs"]
-    ]
-    return entry_files(undertraining_entries(wildcards), ("scores", "costs")) + [
-        leakage_file(m) for m in models
-    ]
+    entries = undertraining_entries(wildcards)
+    return entry_files(entries, ("scores", "costs")) + leakage_files(entries)
 
 
 def pool_entries(envs, models, scorer="official_l2"):
@@ -352,8 +348,13 @@ def pool_entries(envs, models, scorer="official_l2"):
 def audited_files(entries):
     """A table's inputs: its entries' files plus the leakage audit of each model it reads."""
     keys = ("scores", "costs", "anchors", "candidates")
-    models = sorted({entry["model"] for entry in entries})
-    return entry_files(entries, keys) + [leakage_file(m) for m in models]
+    return entry_files(entries, keys) + leakage_files(entries)
+
+
+def leakage_files(entries):
+    """The leakage audits of the score tables named in a table's entries."""
+    pairs = sorted({(entry["model"], entry["env"]) for entry in entries})
+    return [leakage_file(model, env) for model, env in pairs]
 
 
 def official_audits_entries(wildcards):
@@ -453,4 +454,3 @@ wildcard_constraints:
     split="train|val|test",
     model="local|local_vjepa|local_random|local_ep[0-9]+|official",
     variant="dinov2|vjepa|random",
-    scope="local|local_vjepa|local_random|local_ep[0-9]+|official",

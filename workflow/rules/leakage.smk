@@ -1,14 +1,14 @@
-# Stage: the leakage audit. Per scope (one scored model) for the tables built on it, and over
-# everything the workflow scores in results/audits/leakage.json.
+# Stage: the leakage audit. Per model x env (the tables that read those score tables depend on
+# it), and over everything the workflow scores in results/audits/leakage.json.
 
 
 rule leakage_audit:
     input:
         leakage_inputs,
     output:
-        "results/audits/leakage/{scope}.json",
+        "results/audits/leakage/{model}/{env}.json",
     log:
-        "logs/leakage_audit/{scope}.log",
+        "logs/leakage_audit/{model}/{env}.log",
     conda:
         "../envs/arcbench.yaml"
     params:

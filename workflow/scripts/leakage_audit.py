@@ -16,7 +16,8 @@ with job(snakemake) as j:
         metadata = pq.read_schema(path).metadata or {}
         klass = metadata.get(b"scorer_class", b"").decode() or None
         audited.append(Audited(path, rec_sha, record, klass))
-    report = {"scope": snakemake.wildcards.get("scope", "all"), **audit(audited)}
+    scope = "/".join(v for k, v in snakemake.wildcards.items() if k in ("model", "env"))
+    report = {"scope": scope or "all", **audit(audited)}
     text = json.dumps(report, indent=2, sort_keys=True) + "\n"
     print(text)
     if not report["ok"]:
