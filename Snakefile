@@ -11,6 +11,7 @@ include: "workflow/rules/datasets.smk"
 include: "workflow/rules/models.smk"
 include: "workflow/rules/candidates.smk"
 include: "workflow/rules/scores.smk"
+include: "workflow/rules/probe.smk"
 include: "workflow/rules/leakage.smk"
 include: "workflow/rules/tables.smk"
 

@@ -69,6 +69,25 @@ scoring:
 audits:
   level: 0.95
   resamples: 10000
+# The localizability probe (Table 4): grids of every choice, all made on `val`; `test` is
+# evaluated once per selection. Hard baselines per env: refit linear dynamics (PointMaze), ridge
+# on absolute latent differences (Wall). Re-runs of the exact pipeline, one per seed.
+probe:
+  envs: [pointmaze, wall]
+  grid:
+    extra_trees: {n_estimators: [100], min_samples_leaf: [1, 5]}
+    knn: {k: [1, 3, 5, 10]}
+  hard:
+    pointmaze: {linear_dynamics: {}}
+    wall: {latent_ridge: {alpha: [0.1, 1.0, 10.0, 100.0]}}
+  rerun_seeds: [0, 1, 2]
+# The CEM-style finite-budget audit: per anchor, `draws` random subsets of B candidates; each
+# scorer picks its top choice from the subset (cached scores, regret against the pool's best).
+budget:
+  envs: [pointmaze, wall]
+  sizes: [2, 4, 8, 12]
+  draws: 200
+  scorers: [official_l2, probe, hard_baseline, context_alignment]
 # Official mode (models: official): the released checkpoints and their dims. DATA_STATS are the
 # released normalisation statistics per env dimension; only Push-T's action statistics are
 # known to this project (DINO-WM's pusht_dset.py); the rest stay null, and official scoring of

@@ -26,6 +26,7 @@ from arcbench.roles import role_of
 # rule -> the splits whose `costs` the rule's jobs may read
 COSTS_ALLOWED: dict[str, frozenset[str]] = {
     "score": frozenset(),
+    "probe_features": frozenset(),
     "probe_select": frozenset({"train", "val"}),
     "probe_evaluate": frozenset({"train", "val"}),
 }

@@ -100,3 +100,40 @@ def issue(
     }
     atomic_write_bytes(path, (json.dumps(lock, indent=2, sort_keys=True) + "\n").encode())
     return path
+
+
+class SecondEvaluation(ArcbenchError):
+    """The locked test split was already evaluated under a different selection."""
+
+
+def evaluate_once(registry: str | Path, env: str, split_sha: str, selection_sha: str) -> Path:
+    """Register the one evaluation of a locked test split (keyed by its content hash) under a
+    selection (keyed by its hash). The same selection again passes (a rerun reproduces the same
+    numbers); a different one is refused, because choosing among selections after seeing test
+    results is selection on the test split."""
+    path = Path(registry) / env / f"{split_sha}.json"
+    if path.is_file():
+        first = json.loads(path.read_text())
+        if first["selection_sha256"] != selection_sha:
+            raise SecondEvaluation(
+                f"{path}: the locked '{LOCKED_SPLIT}' split of {env} (content {split_sha[:16]}) was "
+                f"already evaluated under selection {first['selection_sha256'][:16]} "
+                f"({first['registered']}); this selection {selection_sha[:16]} differs. A test split "
+                "is evaluated once per study: make every choice on 'val', or pre-register a new "
+                "study with a new locked split (arcbench lock issue ... --reason)"
+            )
+        return path
+    record = {
+        "env": env,
+        "split_sha256": split_sha,
+        "selection_sha256": selection_sha,
+        "registered": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+    }
+    atomic_write_bytes(path, (json.dumps(record, indent=2, sort_keys=True) + "\n").encode())
+    return path
+
+
+def split_hash(anchors: str | Path, candidates: str | Path) -> str:
+    """Content hash of a split (its anchors and candidates), as the locks compute it."""
+    parts = [canonical_hash(Path(p).read_bytes()) for p in (anchors, candidates)]
+    return hashlib.sha256("".join(parts).encode()).hexdigest()

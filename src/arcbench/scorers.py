@@ -9,11 +9,12 @@ Every scorer has a class, recorded in every score table it writes:
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
 import pyarrow as pa
+import torch
 
 from arcbench import tables
 from arcbench.envs.base import Env
@@ -38,6 +39,11 @@ SCORERS = {
         Scorer("official_l2", "deployable", objective="official_l2"),
         Scorer("l1", "deployable", objective="l1"),
         Scorer("repr_sim", "deployable", objective="repr_sim"),
+        # the second-stage scorers of the localizability probe (arcbench.probe): deployable,
+        # they see actions, context and the frozen model's latents only
+        Scorer("probe", "deployable"),
+        Scorer("hard_baseline", "deployable"),
+        Scorer("context_alignment", "deployable"),
         Scorer("terminal_euclidean", "diagnostic", metric="euclidean"),
         Scorer("terminal_manhattan", "diagnostic", metric="manhattan"),
     )
@@ -50,20 +56,17 @@ def get(name: str) -> Scorer:
     return SCORERS[name]
 
 
-def score_with_model(
+def _unrolled(
     model: WorldModel,
     env: Env,
     anchors: pa.Table,
     candidates: pa.Table,
-    scorer_list: list[Scorer],
-    batch: int = 512,
-    progress: Callable[[int], None] | None = None,
-) -> dict[str, np.ndarray]:
-    """Latent-objective scores of every candidate row (in the table's order) for each scorer,
-    batched over anchors and candidates: context and goal observations are rendered from the
-    anchors' states and encoded once per anchor, candidates are unrolled `batch` rows at a time,
-    and every objective is evaluated on the same unroll."""
-    objectives = {s.name: OBJECTIVES[s.objective] for s in scorer_list}
+    batch: int,
+    progress: Callable[[int], None] | None,
+) -> Iterator[tuple[slice, tuple[torch.Tensor, ...]]]:
+    """Batches of (rows, (predicted visual, predicted proprio, goal visual, goal proprio)) over
+    the candidate rows in table order: context and goal observations are rendered from the
+    anchors' states and encoded once per anchor, candidates are unrolled `batch` rows at a time."""
     starts = tables.list_column(anchors, "start")
     goals = tables.list_column(anchors, "goal")
     states = np.concatenate([starts, goals])
@@ -75,18 +78,51 @@ def score_with_model(
     horizon = int(candidates.schema.metadata[b"horizon"])
     actions = tables.list_column(candidates, "actions")
     actions = actions.reshape(len(actions), horizon, -1)
-    scores = {name: np.empty(len(rows)) for name in objectives}
     for lo in range(0, len(rows), batch):
         r = rows[lo : lo + batch]
         vis, prop = model.final_latents(
             ctx_v[r], ctx_p[r], model.model_actions(actions[lo : lo + batch])
         )
-        for name, objective in objectives.items():
-            cost = objective(vis, prop, goal_v[r], goal_p[r], model.alpha)
-            scores[name][lo : lo + batch] = cost.double().cpu().numpy()
+        yield slice(lo, lo + len(r)), (vis, prop, goal_v[r], goal_p[r])
         if progress is not None:
             progress(len(r))
+
+
+def score_with_model(
+    model: WorldModel,
+    env: Env,
+    anchors: pa.Table,
+    candidates: pa.Table,
+    scorer_list: list[Scorer],
+    batch: int = 512,
+    progress: Callable[[int], None] | None = None,
+) -> dict[str, np.ndarray]:
+    """Latent-objective scores of every candidate row (in the table's order) for each scorer,
+    batched over anchors and candidates; every objective is evaluated on the same unroll."""
+    objectives = {s.name: OBJECTIVES[s.objective] for s in scorer_list}
+    scores = {name: np.empty(candidates.num_rows) for name in objectives}
+    for rows, (vis, prop, gv, gp) in _unrolled(model, env, anchors, candidates, batch, progress):
+        for name, objective in objectives.items():
+            scores[name][rows] = objective(vis, prop, gv, gp, model.alpha).double().cpu().numpy()
     return scores
+
+
+def latent_differences(
+    model: WorldModel,
+    env: Env,
+    anchors: pa.Table,
+    candidates: pa.Table,
+    batch: int = 512,
+    progress: Callable[[int], None] | None = None,
+) -> np.ndarray:
+    """Per candidate, |goal - predicted| of the final latents averaged over patches: the visual
+    embedding dims, then the proprio embedding dims. The features of the latent-ridge baseline:
+    deployable (anchors, candidates and the model only)."""
+    out = []
+    for _, (vis, prop, gv, gp) in _unrolled(model, env, anchors, candidates, batch, progress):
+        diff = [(gv - vis).abs().mean(dim=-2), (gp - prop).abs().mean(dim=-2)]
+        out.append(torch.cat([d.reshape(len(d), -1) for d in diff], dim=1).double().cpu().numpy())
+    return np.concatenate(out)
 
 
 def score_terminals(anchors: pa.Table, costs: pa.Table, scorer: Scorer) -> np.ndarray:

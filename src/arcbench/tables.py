@@ -54,13 +54,38 @@ SCORES = pa.schema(
         ("score", pa.float64()),  # lower = preferred
     ]
 )
+ALTERNATIVES = pa.schema(  # test scores of every probe-grid alternative, for the selection audit
+    [
+        ("spec", pa.string()),
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("score", pa.float64()),
+    ]
+)
+TERMINALS = pa.schema(  # the probe's predicted terminal position of every candidate
+    [
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("x", pa.float64()),
+        ("y", pa.float64()),
+    ]
+)
 SORT_KEYS = {
+    "alternatives": ["spec", "anchor_id", "cand_id"],
+    "terminals": ["anchor_id", "cand_id"],
     "scores": ["anchor_id", "cand_id"],
     "anchors": ["anchor_id"],
     "candidates": ["anchor_id", "cand_id"],
     "costs": ["anchor_id", "cand_id"],
 }
-SCHEMAS = {"anchors": ANCHORS, "candidates": CANDIDATES, "costs": COSTS, "scores": SCORES}
+SCHEMAS = {
+    "anchors": ANCHORS,
+    "candidates": CANDIDATES,
+    "costs": COSTS,
+    "scores": SCORES,
+    "alternatives": ALTERNATIVES,
+    "terminals": TERMINALS,
+}
 
 
 class SchemaMismatch(ArcbenchError):

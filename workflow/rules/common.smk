@@ -290,10 +290,73 @@ def leakage_file(model, env):
 
 
 def leakage_inputs(wildcards):
-    """The audited artifacts: one model x env's score tables, or every one in the DAG."""
+    """The audited artifacts: one model x env's score tables (for `probe`: everything the
+    probe's jobs wrote), or every one in the DAG."""
     if not hasattr(wildcards, "model"):
-        return score_outputs() + variant_outputs()
+        return (
+            score_outputs()
+            + variant_outputs()
+            + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
+            + [
+                f"results/scores/{env}/test/diagnostic/{s}.parquet"
+                for env in TOPOLOGY_ENVS
+                for s in DIAGNOSTIC_SCORERS
+            ]
+        )
+    if wildcards.model == "probe":
+        return probe_outputs(wildcards.env)
     return score_outputs([wildcards.model], envs=[wildcards.env])
+
+
+# The probe's deployable scorers (score tables under results/scores/{env}/test/probe/).
+PROBE_SCORERS = ("probe", "hard_baseline", "context_alignment")
+
+
+def probe_outputs(env):
+    """Every file the probe's jobs write for one env."""
+    base = f"results/probe/{env}"
+    return (
+        [f"{base}/{split}/latent_features.npz" for split in ("train", "val", "test")]
+        + [f"{base}/selection.json", f"{base}/test/alternatives.parquet"]
+        + [f"{base}/test/predicted_terminals.parquet"]
+        + [f"results/scores/{env}/test/probe/{name}.parquet" for name in PROBE_SCORERS]
+    )
+
+
+def probe_model_files(wildcards):
+    """The frozen world model whose latents the probe's hard baseline reads."""
+    return model_files(Namespace(env=wildcards.env, model=MODEL))
+
+
+def probe_score_settings(wildcards):
+    return score_settings(Namespace(env=wildcards.env, model=MODEL))
+
+
+def probe_split_files(splits, costs):
+    """Input function: anchors, candidates and latent features (and costs) of some splits."""
+
+    def files(wildcards):
+        out = {}
+        for split in splits:
+            pool = f"results/candidates/{wildcards.env}/{split}"
+            out[f"{split}_anchors"] = f"{pool}/anchors.parquet"
+            out[f"{split}_candidates"] = f"{pool}/candidates.parquet"
+            out[f"{split}_latent"] = (
+                f"results/probe/{wildcards.env}/{split}/latent_features.npz"
+            )
+            if costs:
+                out[f"{split}_costs"] = f"{pool}/costs.parquet"
+        return out
+
+    return files
+
+
+def probe_settings(wildcards):
+    """The probe grid and this env's hard-baseline grid."""
+    return {
+        "grid": config["probe"]["grid"],
+        "hard": config["probe"]["hard"][wildcards.env],
+    }
 
 
 def entry_files(entries, keys):
@@ -408,10 +471,129 @@ PAPER_NUMBERS = str(REPO / "workflow" / "data" / "paper_numbers.csv")
 
 def comparison_tables(wildcards=None):
     """Our tables that the paper comparison reads, by the name the paper data file uses."""
-    names = ["official_audits", "maze_mirage"]
+    names = ["official_audits", "maze_mirage", "repair", "topology_stress"]
     if MODEL == "local":
         names.append("vjepa_encoder_swap")
     return {name: f"results/tables/{name}.csv" for name in names}
+
+
+# The topology-stress diagnostics (they read executed terminals by design).
+DIAGNOSTIC_SCORERS = ["terminal_euclidean", "terminal_manhattan"]
+TOPOLOGY_ENVS = ["umaze", "fourrooms"]
+
+
+def topology_entries(wildcards):
+    return [
+        {
+            "env": env,
+            "scorer": scorer,
+            "scores": f"results/scores/{env}/test/diagnostic/{scorer}.parquet",
+            "costs": f"results/candidates/{env}/test/costs.parquet",
+            "anchors": f"results/candidates/{env}/test/anchors.parquet",
+        }
+        for env in TOPOLOGY_ENVS
+        for scorer in DIAGNOSTIC_SCORERS
+    ]
+
+
+def topology_inputs(wildcards):
+    return entry_files(topology_entries(wildcards), ("scores", "costs", "anchors"))
+
+
+def repair_entries(wildcards):
+    """Per probe domain: test costs, the probe's score tables and predicted terminals, and the
+    raw latent scorer's table."""
+    entries = []
+    for env in config["probe"]["envs"]:
+        entry = {
+            "env": env,
+            "costs": f"results/candidates/{env}/test/costs.parquet",
+            "terminals": f"results/probe/{env}/test/predicted_terminals.parquet",
+            "latent": f"results/scores/{env}/test/{MODEL}/official_l2.parquet",
+        }
+        entry |= {
+            n: f"results/scores/{env}/test/probe/{n}.parquet" for n in PROBE_SCORERS
+        }
+        entries.append(entry)
+    return entries
+
+
+def repair_inputs(wildcards):
+    keys = ("costs", "terminals", "latent", *PROBE_SCORERS)
+    envs = config["probe"]["envs"]
+    return entry_files(repair_entries(wildcards), keys) + [
+        leakage_file(model, env) for env in envs for model in ("probe", MODEL)
+    ]
+
+
+def selection_audit_entries(wildcards):
+    return [
+        {
+            "env": env,
+            "selection": f"results/probe/{env}/selection.json",
+            "alternatives": f"results/probe/{env}/test/alternatives.parquet",
+            "costs": f"results/candidates/{env}/test/costs.parquet",
+        }
+        for env in config["probe"]["envs"]
+    ]
+
+
+def selection_audit_inputs(wildcards):
+    keys = ("selection", "alternatives", "costs")
+    return entry_files(selection_audit_entries(wildcards), keys) + [
+        leakage_file("probe", env) for env in config["probe"]["envs"]
+    ]
+
+
+def probe_rerun_entries(wildcards):
+    """Per probe domain, every split's pool files and latent features."""
+    return [
+        {
+            "env": env,
+            **probe_split_files(("train", "val", "test"), costs=True)(
+                Namespace(env=env)
+            ),
+        }
+        for env in config["probe"]["envs"]
+    ]
+
+
+def probe_rerun_inputs(wildcards):
+    entries = probe_rerun_entries(wildcards)
+    return sorted({v for e in entries for k, v in e.items() if k != "env"})
+
+
+def budget_entries(wildcards):
+    """Per budget domain: test costs and the cached test score table of each audited scorer."""
+    where = {name: "probe" for name in PROBE_SCORERS}
+    return [
+        {
+            "env": env,
+            "costs": f"results/candidates/{env}/test/costs.parquet",
+            "scores": {
+                s: f"results/scores/{env}/test/{where.get(s, MODEL)}/{s}.parquet"
+                for s in config["budget"]["scorers"]
+            },
+        }
+        for env in config["budget"]["envs"]
+    ]
+
+
+def budget_inputs(wildcards):
+    entries = budget_entries(wildcards)
+    files = {e["costs"] for e in entries} | {
+        p for e in entries for p in e["scores"].values()
+    }
+    leak = [
+        leakage_file("probe" if s in PROBE_SCORERS else MODEL, e["env"])
+        for e in entries
+        for s in e["scores"]
+    ]
+    return sorted(files) + sorted(set(leak))
+
+
+def budget_settings(wildcards):
+    return {**config["budget"], **config["audits"], "seed": config["seed"]}
 
 
 def audit_settings(wildcards):
@@ -445,6 +627,9 @@ def all_targets():
             if MODEL == "local"
             else []
         )
+        + ["results/tables/repair.csv", "results/audits/selection.json"]
+        + ["results/audits/reruns.json", "results/tables/topology_stress.csv"]
+        + ["results/tables/cem_budget.csv"]
         + ["results/tables/paper_comparison.csv"]
     )
 
@@ -452,5 +637,5 @@ def all_targets():
 wildcard_constraints:
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
-    model="local|local_vjepa|local_random|local_ep[0-9]+|official",
+    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe",
     variant="dinov2|vjepa|random",

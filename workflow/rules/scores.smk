@@ -48,3 +48,23 @@ rule reproducibility:
         env_settings=env_settings,
     script:
         "../scripts/reproducibility.py"
+
+
+rule diagnostic_score:
+    input:
+        anchors="results/candidates/{env}/test/anchors.parquet",
+        costs="results/candidates/{env}/test/costs.parquet",
+    output:
+        expand(
+            "results/scores/{{env}}/test/diagnostic/{scorer}.parquet",
+            scorer=DIAGNOSTIC_SCORERS,
+        ),
+    log:
+        "logs/diagnostic_score/{env}.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=env_fingerprint("diagnostic_score.py"),
+        scorers=DIAGNOSTIC_SCORERS,
+    script:
+        "../scripts/diagnostic_score.py"

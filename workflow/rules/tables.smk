@@ -103,3 +103,56 @@ rule paper_comparison:
         tables=comparison_tables(),
     script:
         "../scripts/paper_comparison.py"
+
+
+rule repair_table:
+    input:
+        repair_inputs,
+    output:
+        csv="results/tables/repair.csv",
+        tex="results/tables/repair.tex",
+    log:
+        "logs/repair_table/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("repair_table.py"),
+        entries=repair_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/repair_table.py"
+
+
+rule topology_stress:
+    input:
+        topology_inputs,
+    output:
+        csv="results/tables/topology_stress.csv",
+        tex="results/tables/topology_stress.tex",
+    log:
+        "logs/topology_stress/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("topology_stress.py"),
+        entries=topology_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/topology_stress.py"
+
+
+rule cem_budget:
+    input:
+        budget_inputs,
+    output:
+        "results/tables/cem_budget.csv",
+    log:
+        "logs/cem_budget/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("cem_budget.py"),
+        entries=budget_entries,
+        settings=budget_settings,
+    script:
+        "../scripts/cem_budget.py"

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget]
 properties:
   scale:
     description: which counts to use
@@ -175,6 +175,57 @@ properties:
     properties:
       level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       resamples: {type: integer, minimum: 100}
+  probe:
+    type: object
+    additionalProperties: false
+    required: [envs, grid, hard, rerun_seeds]
+    properties:
+      envs: {type: array, items: {enum: [pointmaze, wall]}, minItems: 1}
+      grid:
+        type: object
+        description: "probe families -> {hyperparameter: [values]}, all selected on val"
+        additionalProperties: false
+        minProperties: 1
+        properties:
+          extra_trees:
+            type: object
+            additionalProperties: false
+            required: [n_estimators, min_samples_leaf]
+            properties:
+              n_estimators: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
+              min_samples_leaf: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
+          knn:
+            type: object
+            additionalProperties: false
+            required: [k]
+            properties:
+              k: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
+      hard:
+        type: object
+        description: "per env, the hard-baseline family and its grid (selected on val)"
+        additionalProperties:
+          type: object
+          minProperties: 1
+          maxProperties: 1
+          properties:
+            linear_dynamics: {type: object, additionalProperties: false}
+            latent_ridge:
+              type: object
+              additionalProperties: false
+              required: [alpha]
+              properties:
+                alpha: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+          additionalProperties: false
+      rerun_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1}
+  budget:
+    type: object
+    additionalProperties: false
+    required: [envs, sizes, draws, scorers]
+    properties:
+      envs: {type: array, items: {enum: [pointmaze, wall]}, minItems: 1}
+      sizes: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
+      draws: {type: integer, minimum: 1}
+      scorers: {type: array, items: {type: string}, minItems: 1}
   official:
     type: object
     additionalProperties: false

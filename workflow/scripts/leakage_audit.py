@@ -13,7 +13,7 @@ with job(snakemake) as j:
     audited = []
     for path in snakemake.input:
         rec_sha, record = records.producer(path)
-        metadata = pq.read_schema(path).metadata or {}
+        metadata = (pq.read_schema(path).metadata or {}) if path.endswith(".parquet") else {}
         klass = metadata.get(b"scorer_class", b"").decode() or None
         audited.append(Audited(path, rec_sha, record, klass))
     scope = "/".join(v for k, v in snakemake.wildcards.items() if k in ("model", "env"))

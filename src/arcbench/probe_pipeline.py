@@ -1,0 +1,102 @@
+"""The probe's steps on workflow files: select on train/val, evaluate on the locked test split.
+
+Kept apart from `arcbench.probe` (the models) so that the rule scripts and the re-run audit call
+the very same code path; each function reads exactly the files its rule declares.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+
+from arcbench import probe, tables
+
+
+def load(files: dict[str, str]) -> probe.Split:
+    """A split from its anchors, candidates and latent-feature files."""
+    latent = np.load(files["latent"])["latent"]
+    return probe.load_split(
+        tables.read("anchors", files["anchors"]),
+        tables.read("candidates", files["candidates"]),
+        latent,
+    )
+
+
+def selection(
+    env: str,
+    grid: list[dict[str, Any]],
+    hard_grid: list[dict[str, Any]],
+    train: probe.Split,
+    train_costs: pa.Table,
+    val: probe.Split,
+    val_costs: pa.Table,
+    seed: int,
+    threads: int,
+) -> dict[str, Any]:
+    """Choose the probe and the hard baseline on `val`; the result and its hash."""
+    chosen, probe_val = probe.select(grid, train, train_costs, val, val_costs, seed, threads)
+    hard, hard_val = probe.select(hard_grid, train, train_costs, val, val_costs, seed, threads)
+    return {
+        "env": env,
+        "probe": chosen,
+        "hard": hard,
+        "validation": {"probe": probe_val, "hard": hard_val},
+        "selection_sha256": probe.selection_hash(env, chosen, hard),
+        "seed": seed,
+    }
+
+
+def evaluation(
+    chosen: dict[str, Any],
+    grid: list[dict[str, Any]],
+    train: probe.Split,
+    train_costs: pa.Table,
+    test: probe.Split,
+    seed: int,
+    threads: int,
+) -> dict[str, Any]:
+    """Test-split predictions of the selected probe, hard baseline and negative control, every
+    grid alternative (for the selection audit) and the probe's predicted terminals."""
+    fitted = probe.fit(chosen["probe"], train, train_costs, seed, threads)
+    hard = probe.fit(chosen["hard"], train, train_costs, seed, threads)
+    alternatives = {
+        probe.spec_id(spec): probe.fit(spec, train, train_costs, seed, threads).scores(test)
+        for spec in grid
+    }
+    return {
+        "probe": fitted.scores(test),
+        "hard_baseline": hard.scores(test),
+        "context_alignment": probe.context_alignment(test),
+        "alternatives": alternatives,
+        "terminals": fitted.predicted_terminals(test),
+    }
+
+
+def alternatives_table(candidates: pa.Table, alternatives: dict[str, np.ndarray]) -> bytes:
+    """Long table (spec, anchor_id, cand_id, score) of every alternative's test scores."""
+    n = candidates.num_rows
+    names = sorted(alternatives)
+    return tables.to_bytes(
+        "alternatives",
+        {
+            "spec": np.repeat(names, n).tolist(),
+            "anchor_id": np.tile(candidates.column("anchor_id").to_numpy(), len(names)),
+            "cand_id": np.tile(candidates.column("cand_id").to_numpy(), len(names)),
+            "score": np.concatenate([alternatives[k] for k in names]),
+        },
+    )
+
+
+def terminals_table(candidates: pa.Table, terminals: np.ndarray) -> bytes:
+    """The probe's predicted terminal (x, y) of every test candidate."""
+    return tables.to_bytes(
+        "terminals",
+        {
+            "anchor_id": candidates.column("anchor_id").to_numpy(),
+            "cand_id": candidates.column("cand_id").to_numpy(),
+            "x": terminals[:, 0],
+            "y": terminals[:, 1],
+        },
+    )

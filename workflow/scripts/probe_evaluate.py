@@ -1,0 +1,48 @@
+"""Evaluate the selection once on the locked test split: test-split scores of the probe, the hard
+baseline and the negative control (no test costs are read), registered against the selection."""
+
+import json
+from pathlib import Path
+
+from arcbench import locks, probe, scorers, tables
+from arcbench.probe_pipeline import alternatives_table, evaluation, load, terminals_table
+from arcbench.provenance import job
+
+
+def split(name):
+    return {k: snakemake.input[f"{name}_{k}"] for k in ("anchors", "candidates", "latent")}
+
+
+with job(snakemake) as j:
+    chosen = json.loads(Path(snakemake.input.selection).read_text())
+    test = load(split("test"))
+    split_sha = locks.split_hash(snakemake.input.test_anchors, snakemake.input.test_candidates)
+    registered = locks.evaluate_once(
+        j.store.root / "evaluations",
+        snakemake.wildcards.env,
+        split_sha,
+        chosen["selection_sha256"],
+    )
+    print(f"test evaluation registered: {registered}")
+    out = evaluation(
+        chosen,
+        probe.expand_grid(snakemake.params.probe["grid"]),
+        load(split("train")),
+        tables.read("costs", snakemake.input.train_costs),
+        test,
+        chosen["seed"],
+        snakemake.threads,
+    )
+    source = {
+        "name": "probe",
+        "source": f"probe selection {chosen['selection_sha256'][:16]} (fitted on train)",
+        "predictor_sha256": chosen["selection_sha256"],
+        "encoder_sha256": "",
+    }
+    for name in ("probe", "hard_baseline", "context_alignment"):
+        table = scorers.score_table(test.candidates, out[name], scorers.get(name), source)
+        j.write_bytes(snakemake.output[name], table)
+    j.write_bytes(
+        snakemake.output.alternatives, alternatives_table(test.candidates, out["alternatives"])
+    )
+    j.write_bytes(snakemake.output.terminals, terminals_table(test.candidates, out["terminals"]))
