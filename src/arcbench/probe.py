@@ -144,6 +144,10 @@ def fit(spec: dict[str, Any], train: Split, costs: pa.Table, seed: int, threads:
         target = costs.column("true_cost").to_numpy()
     estimator = _estimator(spec, seed, threads)
     estimator.fit(_inputs(spec, train), target)
+    if spec["family"] == "extra_trees":
+        # trees are built in parallel (each from its own seed: deterministic), but parallel
+        # prediction sums the trees in completion order; one thread keeps the bytes identical
+        estimator.set_params(n_jobs=1)
     return Fitted(spec, estimator)
 
 

@@ -75,58 +75,104 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "train_predictor": encoders,
         "train_predictor_epochs": 2 * len(training["undertraining_epochs"]),
     }
-    tables = {
-        name: 1
-        for name in (
-            "undertraining_table",
-            "official_audits",
-            "maze_mirage",
-            "vjepa_encoder_swap",
-            "family_decomposition",
-            "paper_comparison",
-        )
+    probe_envs = len(config["probe"]["envs"])
+    topology = 2  # U-Maze, FourRooms: one diagnostic score job each
+    score_jobs = len(scored) + variants
+    audits = score_jobs + probe_envs + topology  # leakage audits: one per model x env
+
+    def one(*names: str) -> dict[str, int]:
+        return {name: 1 for name in names}
+
+    model_tables = one(
+        "undertraining_table",
+        "official_audits",
+        "maze_mirage",
+        "vjepa_encoder_swap",
+        "family_decomposition",
+        "paper_comparison",
+    )
+    probe_chain = {
+        "probe_select": probe_envs,
+        "probe_evaluate": probe_envs,
+        "leakage_audit": probe_envs,
+        "leakage_audit_all": 1,
+        **one("probe_reruns", "cem_budget", "repair_table", "selection_audit", "paper_comparison"),
     }
-    leakage = {"leakage_audit": len(scored) + variants, "leakage_audit_all": 1}  # per score job
-    after_models = {"score": len(scored) + variants, "reproducibility": 1, **leakage, **tables}
+    after_scores = {
+        **model_tables,
+        **probe_chain,
+        **one("topology_stress", "reproducibility"),
+        "probe_features": 3 * probe_envs,
+        "score": score_jobs,
+    }
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
-        "src/arcbench/metrics.py": tables,  # the last stage only
-        "src/arcbench/audits.py": {k: 1 for k in tables if k != "undertraining_table"},
-        "src/arcbench/decomposition.py": {
-            "vjepa_encoder_swap": 1,
-            "family_decomposition": 1,
-            "paper_comparison": 1,
-        },
-        "src/arcbench/comparison.py": {"paper_comparison": 1},
-        "src/arcbench/leakage.py": {**leakage, **tables},
         "src/arcbench/tracing.py": {},  # infrastructure: how opens are recorded
-        "src/arcbench/objectives.py": after_models,
-        "src/arcbench/execution.py": {"candidate_costs": total, **tables},
-        "src/arcbench/envs/grids.py": {
-            "candidate_pool": 2,
-            "candidate_costs": 2,
-        },  # umaze, fourrooms
-        "src/arcbench/models/train.py": {**models, **after_models},
+        "src/arcbench/metrics.py": {**model_tables, **probe_chain, "topology_stress": 1},
+        "src/arcbench/audits.py": one(
+            "family_decomposition",
+            "maze_mirage",
+            "official_audits",
+            "repair_table",
+            "topology_stress",
+            "vjepa_encoder_swap",
+            "paper_comparison",
+        ),
+        "src/arcbench/decomposition.py": one(
+            "vjepa_encoder_swap", "family_decomposition", "paper_comparison"
+        ),
+        "src/arcbench/comparison.py": one("paper_comparison"),
+        "src/arcbench/probe.py": probe_chain,
+        "src/arcbench/budget.py": one("cem_budget"),
+        "src/arcbench/repair.py": one(
+            "probe_reruns", "repair_table", "selection_audit", "paper_comparison"
+        ),
+        "src/arcbench/leakage.py": {  # every audit and every table that depends on one
+            "leakage_audit": audits,
+            "leakage_audit_all": 1,
+            **{k: 1 for k in model_tables},
+            **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
+        },
+        "src/arcbench/objectives.py": {
+            **after_scores,
+            "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
+            "leakage_audit": audits,
+        },
+        "src/arcbench/execution.py": {
+            "candidate_costs": total,
+            "diagnostic_score": topology,
+            **model_tables,
+            **probe_chain,
+            "topology_stress": 1,
+            "leakage_audit": probe_envs + topology,
+        },
+        "src/arcbench/envs/grids.py": {  # U-Maze, FourRooms
+            "candidate_pool": topology,
+            "candidate_costs": topology,
+            "diagnostic_score": topology,
+            "leakage_audit": topology,
+            **one("leakage_audit_all", "topology_stress", "paper_comparison"),
+        },
+        "src/arcbench/models/train.py": {**models, **after_scores, "leakage_audit": score_jobs},
         "src/arcbench/envs/wall.py": {
-            "dataset": 1,
             "candidate_pool": n_pools["wall"],
             "candidate_costs": n_pools["wall"],
-            "train_encoder": 1,
-            "train_predictor": 1,
-            "score": 1,
-            "reproducibility": 1,
-            "leakage_audit": 1,
-            "leakage_audit_all": 1,
-            "maze_mirage": 1,  # the tables that read Wall's scores
-            "paper_comparison": 1,
+            "probe_features": n_pools["wall"],
+            "leakage_audit": 2,  # local/wall, probe/wall
+            **one("dataset", "train_encoder", "train_predictor", "score", "reproducibility"),
+            **one("probe_select", "probe_evaluate", "leakage_audit_all", "maze_mirage"),
+            **one("probe_reruns", "cem_budget", "repair_table", "selection_audit"),
+            **one("paper_comparison"),
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via provenance
             "dataset": 4,
             "candidate_pool": total,
             "candidate_costs": total,
+            "diagnostic_score": topology,
             **models,
-            **after_models,
+            **after_scores,
+            "leakage_audit": audits,
         },
     }
     for module, expected in cases.items():

@@ -305,6 +305,11 @@ def leakage_inputs(wildcards):
         )
     if wildcards.model == "probe":
         return probe_outputs(wildcards.env)
+    if wildcards.model == "diagnostic":
+        return [
+            f"results/scores/{wildcards.env}/test/diagnostic/{s}.parquet"
+            for s in DIAGNOSTIC_SCORERS
+        ]
     return score_outputs([wildcards.model], envs=[wildcards.env])
 
 
@@ -497,7 +502,10 @@ def topology_entries(wildcards):
 
 
 def topology_inputs(wildcards):
-    return entry_files(topology_entries(wildcards), ("scores", "costs", "anchors"))
+    keys = ("scores", "costs", "anchors")
+    return entry_files(topology_entries(wildcards), keys) + [
+        leakage_file("diagnostic", env) for env in TOPOLOGY_ENVS
+    ]
 
 
 def repair_entries(wildcards):
@@ -546,16 +554,18 @@ def selection_audit_inputs(wildcards):
 
 
 def probe_rerun_entries(wildcards):
-    """Per probe domain, every split's pool files and latent features."""
-    return [
-        {
-            "env": env,
-            **probe_split_files(("train", "val", "test"), costs=True)(
-                Namespace(env=env)
-            ),
+    """Per probe domain, every split's pool files and latent features, and the locked
+    evaluation's stored test score tables."""
+    entries = []
+    for env in config["probe"]["envs"]:
+        files = probe_split_files(("train", "val", "test"), costs=True)(
+            Namespace(env=env)
+        )
+        stored = {
+            n: f"results/scores/{env}/test/probe/{n}.parquet" for n in PROBE_SCORERS
         }
-        for env in config["probe"]["envs"]
-    ]
+        entries.append({"env": env, **files, **stored})
+    return entries
 
 
 def probe_rerun_inputs(wildcards):
@@ -637,5 +647,5 @@ def all_targets():
 wildcard_constraints:
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
-    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe",
+    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic",
     variant="dinov2|vjepa|random",

@@ -92,7 +92,6 @@ rule selection_audit:
 rule probe_reruns:
     input:
         probe_rerun_inputs,
-        repair="results/tables/repair.csv",
     output:
         "results/audits/reruns.json",
     log:

@@ -1,7 +1,6 @@
 """The CEM-style finite-budget audit: mean regret of each scorer's top pick among B random
 candidates, per domain x scorer x B, and whether the scorers' order holds at every B."""
 
-
 from arcbench import metrics, tables
 from arcbench.budget import anchor_regrets, summary
 from arcbench.provenance import job

@@ -1,9 +1,8 @@
 """Re-runs of the exact probe pipeline (selection on val, fit on train, test predictions), one
-per seed, compared with the locked metrics of repair.csv."""
+per seed, compared with the locked evaluation: its stored test score tables and the metrics
+they give (full precision, not the CSV's rounding)."""
 
 import json
-
-import pandas as pd
 
 from arcbench import probe, tables
 from arcbench.probe_pipeline import evaluation, load, selection
@@ -17,7 +16,6 @@ def split(entry, name):
 
 with job(snakemake) as j:
     p = snakemake.params.probe
-    locked = pd.read_csv(snakemake.input.repair)
     report = []
     for entry in snakemake.params.entries:
         env = entry["env"]
@@ -32,8 +30,11 @@ with job(snakemake) as j:
             for method in ("probe", "hard_baseline"):
                 per = probe.evaluate_scores(test.candidates, out[method], costs["test"])
                 again = method_summary(per)
-                row = locked[(locked["env"] == env) & (locked["method"] == method)].iloc[0]
-                diffs = {k: abs(again[k] - float(row[k])) for k in ("mean_top1_regret", "hit@1")}
+                stored = tables.read("scores", entry[method]).column("score").to_numpy()
+                locked = method_summary(
+                    probe.evaluate_scores(test.candidates, stored, costs["test"])
+                )
+                diffs = {k: abs(again[k] - locked[k]) for k in ("mean_top1_regret", "hit@1")}
                 report.append(
                     {
                         "env": env,
@@ -43,12 +44,16 @@ with job(snakemake) as j:
                         "same_seed_as_locked": seed == snakemake.params.locked_seed,
                         **{f"{k}": again[k] for k in diffs},
                         "max_abs_diff": max(diffs.values()),
+                        "max_abs_score_diff": float(abs(out[method] - stored).max()),
                     }
                 )
-    same = [r["max_abs_diff"] for r in report if r["same_seed_as_locked"]]
+    same = [r for r in report if r["same_seed_as_locked"]]
     summary = {
         "reruns": report,
-        "max_abs_diff_same_seed": max(same) if same else None,
+        "max_abs_diff_same_seed": max(r["max_abs_diff"] for r in same) if same else None,
+        "max_abs_score_diff_same_seed": max(r["max_abs_score_diff"] for r in same)
+        if same
+        else None,
         "max_abs_diff_any_seed": max(r["max_abs_diff"] for r in report),
     }
     j.write_bytes(
