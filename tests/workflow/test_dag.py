@@ -101,7 +101,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     after_scores = {
         **model_tables,
         **probe_chain,
-        **one("topology_stress", "reproducibility"),
+        "reproducibility": 1,
         "probe_features": 3 * probe_envs,
         "score": score_jobs,
     }
@@ -137,6 +137,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/objectives.py": {
             **after_scores,
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
+            "topology_stress": 1,
             "leakage_audit": audits,
         },
         "src/arcbench/execution.py": {
@@ -154,7 +155,11 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "leakage_audit": topology,
             **one("leakage_audit_all", "topology_stress", "paper_comparison"),
         },
-        "src/arcbench/models/train.py": {**models, **after_scores, "leakage_audit": score_jobs},
+        "src/arcbench/models/train.py": {
+            **models,
+            **after_scores,
+            "leakage_audit": score_jobs + probe_envs,
+        },
         "src/arcbench/envs/wall.py": {
             "candidate_pool": n_pools["wall"],
             "candidate_costs": n_pools["wall"],
@@ -170,6 +175,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "candidate_pool": total,
             "candidate_costs": total,
             "diagnostic_score": topology,
+            "topology_stress": 1,
             **models,
             **after_scores,
             "leakage_audit": audits,

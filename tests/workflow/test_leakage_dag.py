@@ -15,9 +15,13 @@ from arcbench.store import sha256_file
 def test_real_pipeline_reports_no_leak(smoke: Workflow) -> None:
     report = json.loads((smoke.workdir / "results/audits/leakage.json").read_text())
     assert report["ok"] and report["leaks"] == []
-    score_logs = list((smoke.workdir / "logs" / "score").glob("*/*/*.log"))
-    assert report["checked_jobs"] == len(score_logs) > 0  # every score job, none skipped
+    logs = smoke.workdir / "logs"
+    patterns = ("score/*/*/*.log", "probe_features/*/*.log", "probe_select/*", "probe_evaluate/*")
+    traced = [log for pattern in patterns for log in logs.glob(pattern)]
+    assert report["checked_jobs"] == len(traced) > 0  # every traced job, none skipped
     for job in report["jobs"]:
+        if not job["job"].startswith("score["):
+            continue
         roles = {e["role"] for e in job["opened"]}
         # what a deployable scorer must read was seen at the OS level, and nothing else
         assert {"anchors", "candidates", "model"} <= roles and "costs" not in roles, job["job"]

@@ -16,10 +16,10 @@ from arcbench.store import sha256_file
 
 
 def _copy(smoke: Workflow, tmp_path: Path) -> Workflow:
-    repo, work = tmp_path / "repo", tmp_path / "work"
-    shutil.copytree(smoke.repo, repo)
+    """A copy of the smoke build's working directory (and store), on the same checkout."""
+    work = tmp_path / "work"
     shutil.copytree(smoke.workdir, work, symlinks=True)
-    return Workflow(repo=repo, workdir=work, overlay=smoke.overlay)
+    return Workflow(repo=smoke.repo, workdir=work, overlay=smoke.overlay)
 
 
 def test_tables_are_traced_and_probe_jobs_audited(smoke: Workflow) -> None:
