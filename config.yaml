@@ -17,7 +17,10 @@ threads:
   candidates: 1
   costs: 2
   train: 2
-  score: 2
+  # Scoring runs under strace for the leakage audit; under ptrace, torch's thread-pool
+  # synchronisation (futex) slows a 2-thread job ~8x (measured 14 vs 115 candidates/s), one
+  # thread is unaffected (78/s). So score jobs use one thread each and run side by side.
+  score: 1
 # Refuse to download a checkpoint without a pinned sha256 unless this is true; the computed hash
 # is then recorded in the run record and printed.
 allow_unpinned: false

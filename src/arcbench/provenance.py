@@ -299,6 +299,8 @@ def job(smk: Any) -> Iterator[Job]:
     configure_threads(current.threads)
     trace = tracing.active()
     with _redirect_to_log(current.log), current.store._lock(exclusive=False):
+        if trace is not None and current.threads > 1:
+            print(f"note: traced job on {current.threads} threads; see arcbench.tracing (cost)")
         try:
             yield current
             if trace is not None:

@@ -9,6 +9,11 @@ keeping that follows hashes the declared inputs and is not the scorer's doing). 
 then resolved to an artifact: a file under `results/` or `resources/` by its path, a store
 object through the store's output index to the results path it was written as, and given a
 role (`arcbench.roles`).
+
+Cost: the traced opens are cheap (`--seccomp-bpf` stops only on them), but ptrace makes thread
+pools that synchronise through futexes much slower (torch scoring on 2 threads: 14 instead of
+115 candidates/s; on 1 thread: 78, untraced or not). Traced jobs should run single-threaded
+(`threads.score: 1` in config.yaml); `arcbench.provenance.job` says so in the log otherwise.
 """
 
 from __future__ import annotations
