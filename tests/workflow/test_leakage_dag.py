@@ -65,7 +65,8 @@ def test_a_scorer_that_reads_held_out_costs_stops_the_tables(
     table = work / "results" / "tables" / "maze_mirage.csv"
     table.unlink()
     wf = Workflow(repo=repo, workdir=work, overlay=smoke.overlay)
-    proc = wf.snakemake("results/tables/maze_mirage.csv", check=False)
+    # --keep-going: both maze envs leak; without it the first failing audit stops the other
+    proc = wf.snakemake("--keep-going", "results/tables/maze_mirage.csv", check=False)
     assert proc.returncode != 0
     log = (work / "logs" / "leakage_audit" / "local" / "wall.log").read_text()
     assert (
