@@ -110,3 +110,19 @@ def user_scores(path: str, costs: pa.Table) -> tuple[pa.Table, pa.Table]:
         )
     keep = pc.is_in(costs.column("anchor_id"), value_set=scores.column("anchor_id"))
     return scores, costs.filter(keep)
+
+
+def summarise_entry(entry: dict[str, str], settings: dict[str, Any]) -> tuple[pa.Table, dict]:
+    """`summarise` of one table entry (paths of its scores, costs and anchors), with the audit
+    settings of config (`level`, `resamples`, `seed`); returns the score table too (its metadata
+    names the model)."""
+    scores = tables.read("scores", entry["scores"])
+    row = summarise(
+        scores,
+        tables.read("costs", entry["costs"]),
+        tables.read("anchors", entry["anchors"]),
+        settings["level"],
+        settings["resamples"],
+        settings["seed"],
+    )
+    return scores, row

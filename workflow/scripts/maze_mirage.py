@@ -1,7 +1,6 @@
 """Strong-Mirage anchors of the maze domains (PointMaze, Wall) under the audited model."""
 
-from arcbench import tables
-from arcbench.audits import model_label, summarise
+from arcbench.audits import model_label, summarise_entry
 from arcbench.provenance import job
 from arcbench.report import to_csv, to_tex
 
@@ -16,15 +15,7 @@ with job(snakemake) as j:
     settings = snakemake.params.settings
     rows = []
     for entry in snakemake.params.entries:
-        scores = tables.read("scores", entry["scores"])
-        row = summarise(
-            scores,
-            tables.read("costs", entry["costs"]),
-            tables.read("anchors", entry["anchors"]),
-            settings["level"],
-            settings["resamples"],
-            settings["seed"],
-        )
+        scores, row = summarise_entry(entry, settings)
         rows.append(
             {
                 "env": entry["env"],

@@ -1,7 +1,6 @@
 """Table 2: per environment, the audited model + scorer and its rankability summary."""
 
-from arcbench import tables
-from arcbench.audits import model_label, regret_cell, summarise
+from arcbench.audits import model_label, regret_cell, summarise_entry
 from arcbench.provenance import job
 from arcbench.report import to_csv, to_tex
 
@@ -20,15 +19,7 @@ with job(snakemake) as j:
     settings = snakemake.params.settings
     rows = []
     for entry in snakemake.params.entries:
-        scores = tables.read("scores", entry["scores"])
-        row = summarise(
-            scores,
-            tables.read("costs", entry["costs"]),
-            tables.read("anchors", entry["anchors"]),
-            settings["level"],
-            settings["resamples"],
-            settings["seed"],
-        )
+        scores, row = summarise_entry(entry, settings)
         rows.append({"env": entry["env"], "model": model_label(scores), **row})
     j.write_bytes(snakemake.output.csv, to_csv(rows))
     for row in rows:

@@ -1,8 +1,7 @@
 """Table 5: the topology-stress diagnosis - terminal-Euclidean and terminal-Manhattan ranking
 against the breadth-first true cost on U-Maze and MiniGrid FourRooms."""
 
-from arcbench import tables
-from arcbench.audits import regret_cell, summarise
+from arcbench.audits import regret_cell, summarise_entry
 from arcbench.provenance import job
 from arcbench.report import to_csv, to_tex
 
@@ -20,15 +19,7 @@ with job(snakemake) as j:
     s = snakemake.params.settings
     rows = []
     for entry in snakemake.params.entries:
-        scores = tables.read("scores", entry["scores"])
-        row = summarise(
-            scores,
-            tables.read("costs", entry["costs"]),
-            tables.read("anchors", entry["anchors"]),
-            s["level"],
-            s["resamples"],
-            s["seed"],
-        )
+        scores, row = summarise_entry(entry, s)
         klass = scores.schema.metadata[b"scorer_class"].decode()
         rows.append({"env": entry["env"], "scorer": entry["scorer"], "scorer_class": klass, **row})
     j.write_bytes(snakemake.output.csv, to_csv(rows))
