@@ -7,7 +7,7 @@ numbers separate the two, per anchor and then averaged over anchors:
 - family-mean Spearman: candidates collapsed to their family's mean score and mean true cost,
   Spearman across families (NaN where fewer than three families or constant means; counted);
 - within-family concordance: pairwise accuracy over candidate pairs of the same family only
-  (same tie rules as `arcbench.metrics.pairwise_accuracy`; 0.5 = no signal).
+  (`arcbench.metrics.pair_agreement`; 0.5 = no signal).
 
 The dominant top-pick family is the family of each anchor's top-1 pick, counted over anchors.
 """
@@ -31,16 +31,12 @@ def with_families(frame: pd.DataFrame, candidates: pa.Table) -> pd.DataFrame:
 
 
 def _within_family(group: pd.DataFrame) -> tuple[float, int]:
-    """Summed agreement and count of same-family pairs with different costs (ties: 1/2)."""
-    agree, pairs = 0.0, 0
-    for _, fam in group.groupby("family", sort=True):
-        score, cost = fam["score"].to_numpy(), fam["true_cost"].to_numpy()
-        ds = np.sign(score[:, None] - score[None, :])
-        dc = np.sign(cost[:, None] - cost[None, :])
-        upper = np.triu(np.ones(dc.shape, dtype=bool), k=1) & (dc != 0)
-        agree += float(np.where(ds[upper] == 0, 0.5, ds[upper] == dc[upper]).sum())
-        pairs += int(upper.sum())
-    return agree, pairs
+    """Summed agreement and count of same-family pairs with different costs."""
+    parts = [
+        metrics.pair_agreement(fam["score"].to_numpy(), fam["true_cost"].to_numpy())
+        for _, fam in group.groupby("family", sort=True)
+    ]
+    return sum(a for a, _ in parts), sum(n for _, n in parts)
 
 
 def decompose(frame: pd.DataFrame) -> dict[str, Any]:
@@ -84,16 +80,13 @@ def dominant(counts: pd.Series, anchors: int) -> str:
     return " / ".join(parts)
 
 
-def family_rows(
-    scores: pa.Table, costs: pa.Table, candidates: pa.Table, useful_only: bool = True
-) -> dict[str, Any]:
+def family_rows(scores: pa.Table, costs: pa.Table, candidates: pa.Table) -> dict[str, Any]:
     """The decomposition of one score table over its (useful) anchors, with the global mean
     per-anchor Spearman beside it and the dominant top-pick family."""
     frame = with_families(metrics.joined(scores, costs), candidates)
     per = metrics.per_anchor(frame)
-    if useful_only:
-        keep = set(per.loc[per["useful"], "anchor_id"])
-        per, frame = per[per["anchor_id"].isin(keep)], frame[frame["anchor_id"].isin(keep)]
+    keep = set(per.loc[per["useful"], "anchor_id"])
+    per, frame = per[per["anchor_id"].isin(keep)], frame[frame["anchor_id"].isin(keep)]
     counts = top_pick_families(per, candidates)
     return {
         "anchors": len(per),

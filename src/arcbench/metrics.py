@@ -40,15 +40,20 @@ def joined(scores: pa.Table, costs: pa.Table) -> pd.DataFrame:
     return frame.drop(columns="_merge").sort_values(["anchor_id", "cand_id"], kind="stable")
 
 
-def pairwise_accuracy(score: np.ndarray, cost: np.ndarray) -> float:
-    """Fraction of pairs with different costs that the scores order the same way (ties: 1/2)."""
+def pair_agreement(score: np.ndarray, cost: np.ndarray) -> tuple[float, int]:
+    """(summed agreement, count) over candidate pairs with different costs: 1 when the scores
+    order a pair the same way, 1/2 for a tied score."""
     ds = np.sign(score[:, None] - score[None, :])
     dc = np.sign(cost[:, None] - cost[None, :])
     upper = np.triu(np.ones(dc.shape, dtype=bool), k=1) & (dc != 0)
-    if not upper.any():
-        return float("nan")
     agree = np.where(ds[upper] == 0, 0.5, (ds[upper] == dc[upper]).astype(float))
-    return float(agree.mean())
+    return float(agree.sum()), int(upper.sum())
+
+
+def pairwise_accuracy(score: np.ndarray, cost: np.ndarray) -> float:
+    """Fraction of pairs with different costs that the scores order the same way (ties: 1/2)."""
+    agree, pairs = pair_agreement(score, cost)
+    return agree / pairs if pairs else float("nan")
 
 
 def ndcg(cost_in_score_order: np.ndarray) -> float:

@@ -6,6 +6,7 @@ the very same code path; each function reads exactly the files its rule declares
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -14,13 +15,13 @@ import pyarrow as pa
 from arcbench import probe, tables
 
 
-def load(files: dict[str, str]) -> probe.Split:
-    """A split from its anchors, candidates and latent-feature files."""
-    latent = np.load(files["latent"])["latent"]
+def load(files: Mapping[str, str], split: str) -> probe.Split:
+    """A split from its `{split}_anchors`, `{split}_candidates` and `{split}_latent` files (the
+    names the probe rules give their inputs)."""
     return probe.load_split(
-        tables.read("anchors", files["anchors"]),
-        tables.read("candidates", files["candidates"]),
-        latent,
+        tables.read("anchors", files[f"{split}_anchors"]),
+        tables.read("candidates", files[f"{split}_candidates"]),
+        np.load(files[f"{split}_latent"])["latent"],
     )
 
 
@@ -61,12 +62,17 @@ def evaluation(
     grid alternative (for the selection audit) and the probe's predicted terminals."""
     fitted = probe.fit(chosen["probe"], train, train_costs, seed, threads)
     hard = probe.fit(chosen["hard"], train, train_costs, seed, threads)
+    scores = fitted.scores(test)
     alternatives = {
-        probe.spec_id(spec): probe.fit(spec, train, train_costs, seed, threads).scores(test)
+        probe.spec_id(spec): (
+            scores
+            if spec == chosen["probe"]
+            else probe.fit(spec, train, train_costs, seed, threads).scores(test)
+        )
         for spec in grid
     }
     return {
-        "probe": fitted.scores(test),
+        "probe": scores,
         "hard_baseline": hard.scores(test),
         "context_alignment": probe.context_alignment(test),
         "alternatives": alternatives,

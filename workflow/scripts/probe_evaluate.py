@@ -8,14 +8,9 @@ from arcbench import locks, probe, scorers, tables
 from arcbench.probe_pipeline import alternatives_table, evaluation, load, terminals_table
 from arcbench.provenance import job
 
-
-def split(name):
-    return {k: snakemake.input[f"{name}_{k}"] for k in ("anchors", "candidates", "latent")}
-
-
 with job(snakemake) as j:
     chosen = json.loads(Path(snakemake.input.selection).read_text())
-    test = load(split("test"))
+    test = load(snakemake.input, "test")
     split_sha = locks.split_hash(snakemake.input.test_anchors, snakemake.input.test_candidates)
     registered = locks.evaluate_once(
         j.store.root / "evaluations",
@@ -27,7 +22,7 @@ with job(snakemake) as j:
     out = evaluation(
         chosen,
         probe.expand_grid(snakemake.params.probe["grid"]),
-        load(split("train")),
+        load(snakemake.input, "train"),
         tables.read("costs", snakemake.input.train_costs),
         test,
         chosen["seed"],

@@ -9,17 +9,12 @@ from arcbench.probe_pipeline import evaluation, load, selection
 from arcbench.provenance import job
 from arcbench.repair import method_summary
 
-
-def split(entry, name):
-    return {k: entry[f"{name}_{k}"] for k in ("anchors", "candidates", "latent")}
-
-
 with job(snakemake) as j:
     p = snakemake.params.probe
     report = []
     for entry in snakemake.params.entries:
         env = entry["env"]
-        train, val, test = (load(split(entry, n)) for n in ("train", "val", "test"))
+        train, val, test = (load(entry, n) for n in ("train", "val", "test"))
         costs = {n: tables.read("costs", entry[f"{n}_costs"]) for n in ("train", "val", "test")}
         grid, hard = probe.expand_grid(p["grid"]), probe.expand_grid(p["hard"][env])
         for seed in snakemake.params.seeds:

@@ -7,20 +7,15 @@ from arcbench import probe, tables
 from arcbench.probe_pipeline import load, selection
 from arcbench.provenance import job
 
-
-def split(name):
-    return {k: snakemake.input[f"{name}_{k}"] for k in ("anchors", "candidates", "latent")}
-
-
 with job(snakemake) as j:
     p = snakemake.params.probe
     result = selection(
         snakemake.wildcards.env,
         probe.expand_grid(p["grid"]),
         probe.expand_grid(p["hard"]),
-        load(split("train")),
+        load(snakemake.input, "train"),
         tables.read("costs", snakemake.input.train_costs),
-        load(split("val")),
+        load(snakemake.input, "val"),
         tables.read("costs", snakemake.input.val_costs),
         snakemake.params.seed,
         snakemake.threads,
