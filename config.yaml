@@ -65,7 +65,7 @@ scoring:
   envs: [pusht, metaworld, pointmaze, wall]
   splits: [test]
   scorers: [official_l2, l1, repr_sim]
-  batch: 512
+  batch: 32 # candidates per unroll: measured fastest on 2 cores (the intermediates stay in cache)
   alpha: 0.1 # proprio weight of the objectives, as every released sim config
   ctxt_window: 2
 # Audit summaries: percentile bootstrap over anchors.

@@ -94,7 +94,7 @@ def score_with_model(
     anchors: pa.Table,
     candidates: pa.Table,
     scorer_list: list[Scorer],
-    batch: int = 512,
+    batch: int = 32,
     progress: Callable[[int], None] | None = None,
 ) -> dict[str, np.ndarray]:
     """Latent-objective scores of every candidate row (in the table's order) for each scorer,
@@ -112,7 +112,7 @@ def latent_differences(
     env: Env,
     anchors: pa.Table,
     candidates: pa.Table,
-    batch: int = 512,
+    batch: int = 32,
     progress: Callable[[int], None] | None = None,
 ) -> np.ndarray:
     """Per candidate, |goal - predicted| of the final latents averaged over patches: the visual

@@ -98,6 +98,29 @@ def test_a_future_frame_does_not_change_an_earlier_prediction() -> None:
     assert mask[4, 0] and not mask[0, 4] and mask[11, 0] and mask.dtype == torch.bool
 
 
+def test_last_only_is_the_last_frame_of_the_full_forward() -> None:
+    """The unroll's fast path (the last block skips the discarded frames) changes nothing."""
+    torch.manual_seed(1)
+    config = AdaLNConfig(
+        enc_dim=16,
+        pred_dim=12,
+        proprio_emb_dim=4,
+        action_dim=4,
+        proprio_dim=2,
+        depth=3,
+        num_heads=2,
+        grid=(2, 3),
+    )
+    predictor = AdaLNPredictor(config).eval()
+    z, a, p = torch.randn(2, 3, 6, 16), torch.randn(2, 3, 4), torch.randn(2, 3, 6, 4)
+    with torch.no_grad():
+        full_v, full_p = predictor(z, a, p)
+        last_v, last_p = predictor(z, a, p, last_only=True)
+    assert last_v.shape == (2, 1, 6, 16) and last_p.shape == (2, 1, 6, 4)
+    torch.testing.assert_close(last_v, full_v[:, -1:], rtol=0, atol=1e-6)
+    torch.testing.assert_close(last_p, full_p[:, -1:], rtol=0, atol=1e-6)
+
+
 def test_rope_uses_tiled_frequencies_and_interleaved_partners() -> None:
     x = torch.zeros(1, 1, 1, 25)
     x[..., 1] = 1.0  # element 1 of the frame chunk; its partner is element 0

@@ -127,14 +127,36 @@ class RoPEAttention(nn.Module):
     def forward(
         self,
         x: torch.Tensor,
-        mask: torch.Tensor,
+        frames: int,
         rope: tuple[torch.Tensor, torch.Tensor, torch.Tensor],
+        last_only: bool = False,
     ) -> torch.Tensor:
+        """x [B, T*N, C] -> [B, T*N, C] (or the last frame's N rows with `last_only`).
+
+        The block-causal mask is applied as one mask-free attention call per query frame over
+        the keys of frames 0..t: the same result as the masked call, without computing the
+        masked-out blocks. RoPE is applied before the head transpose, on contiguous memory
+        (gathering the partners of a transposed q/k is several times slower)."""
         b, n, c = x.shape
-        q, k, v = self.qkv(x).reshape(b, n, 3, self.heads, c // self.heads).permute(2, 0, 3, 1, 4)
-        q, k = rope_3d(q, None, rope), rope_3d(k, None, rope)
-        out = F.scaled_dot_product_attention(q, k, v, attn_mask=mask)
-        return self.proj(out.transpose(1, 2).reshape(b, n, c))
+        qkv = self.qkv(x).reshape(b, n, 3, self.heads, c // self.heads)
+        cos, sin, perm = rope
+        qk = rope_3d(qkv[:, :, :2], None, (cos[:, None, None], sin[:, None, None], perm))
+        q, k = qk.permute(2, 0, 3, 1, 4)
+        v = qkv[:, :, 2].transpose(1, 2)
+        per_frame = n // frames
+        queries = [frames - 1] if last_only else range(frames)
+        out = torch.cat(
+            [
+                F.scaled_dot_product_attention(
+                    q[:, :, t * per_frame : (t + 1) * per_frame],
+                    k[:, :, : (t + 1) * per_frame],
+                    v[:, :, : (t + 1) * per_frame],
+                )
+                for t in queries
+            ],
+            dim=2,
+        )
+        return self.proj(out.transpose(1, 2).reshape(b, -1, c))
 
 
 class AdaLNBlock(nn.Module):
@@ -150,19 +172,25 @@ class AdaLNBlock(nn.Module):
         self,
         x: torch.Tensor,
         cond: torch.Tensor,
-        mask: torch.Tensor,
         rope: tuple[torch.Tensor, torch.Tensor, torch.Tensor],
+        last_only: bool = False,
     ) -> torch.Tensor:
         """x [B, T*N, D]; cond [B, T, D] (the embedded action of each frame), broadcast over the
-        frame's N tokens without materialising the repeat."""
+        frame's N tokens without materialising the repeat. With `last_only` only the last
+        frame's rows are returned, [B, N, D]: every frame still feeds the attention keys, but
+        the residual and MLP of the frames whose output is discarded are never computed."""
         b, t = cond.shape[:2]
         mod = self.adaLN_modulation(cond)[:, :, None]
         shift_msa, scale_msa, gate_msa, shift_mlp, scale_mlp, gate_mlp = mod.chunk(6, dim=-1)
         frames = x.reshape(b, t, -1, x.shape[-1])
         h = (self.norm1(frames) * (1 + scale_msa) + shift_msa).reshape(x.shape)
-        frames = frames + gate_msa * self.attn(h, mask, rope).reshape(frames.shape)
+        attn = self.attn(h, t, rope, last_only)
+        if last_only:
+            frames, gate_msa = frames[:, -1:], gate_msa[:, -1:]
+            shift_mlp, scale_mlp, gate_mlp = shift_mlp[:, -1:], scale_mlp[:, -1:], gate_mlp[:, -1:]
+        frames = frames + gate_msa * attn.reshape(frames.shape)
         frames = frames + gate_mlp * self.mlp(self.norm2(frames) * (1 + scale_mlp) + shift_mlp)
-        return frames.reshape(x.shape)
+        return frames.reshape(b, -1, x.shape[-1])
 
 
 class AdaLNPredictor(nn.Module):
@@ -181,19 +209,25 @@ class AdaLNPredictor(nn.Module):
         self.predictor_proj = nn.Linear(config.pred_dim, config.enc_dim)
 
     def forward(
-        self, visual: torch.Tensor, actions: torch.Tensor, proprio: torch.Tensor
+        self,
+        visual: torch.Tensor,
+        actions: torch.Tensor,
+        proprio: torch.Tensor,
+        last_only: bool = False,
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """visual [B, T, N, enc_dim], actions [B, T, action_dim], proprio features [B, T, N, P]
-        -> (visual [B, T, N, enc_dim], proprio features [B, T, N, P]), frame t predicting t + 1."""
+        -> (visual [B, T, N, enc_dim], proprio features [B, T, N, P]), frame t predicting t + 1.
+        `last_only` returns only the last frame's prediction (T = 1), which is all the unroll
+        keeps: the last block then skips the discarded frames' residual, MLP and output."""
         b, t, n, _ = visual.shape
         x = torch.cat([self.predictor_embed(visual), proprio], dim=-1).reshape(b, t * n, -1)
         cond = self.action_encoder(actions)
-        mask = frame_causal_mask(t, n, x.device)
         positions = token_positions(t, self.config.grid, x.device)
         rope = rope_tables(positions, self.config.width // self.config.num_heads, x.dtype)
-        for block in self.predictor_blocks:
-            x = block(x, cond, mask, rope)
-        x = self.predictor_norm(x).reshape(b, t, n, -1)
+        last = len(self.predictor_blocks) - 1
+        for i, block in enumerate(self.predictor_blocks):
+            x = block(x, cond, rope, last_only and i == last)
+        x = self.predictor_norm(x).reshape(b, -1, n, x.shape[-1])
         pred = self.config.pred_dim
         return self.predictor_proj(x[..., :pred]), x[..., pred:]
 

@@ -142,13 +142,20 @@ class DinoWMPredictor(nn.Module):
         self.action_encoder = Conv1dEmbedding(config.action_dim, config.action_emb_dim)
 
     def forward(
-        self, visual: torch.Tensor, actions: torch.Tensor, proprio: torch.Tensor
+        self,
+        visual: torch.Tensor,
+        actions: torch.Tensor,
+        proprio: torch.Tensor,
+        last_only: bool = False,
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """visual [B, T, N, E], actions [B, T, A], proprio features [B, T, N, P] ->
-        (visual [B, T, N, E], proprio features [B, T, N, P]), frame t predicting t + 1."""
+        (visual [B, T, N, E], proprio features [B, T, N, P]), frame t predicting t + 1;
+        `last_only` keeps the last frame's prediction only (T = 1), the call of `AdaLNPredictor`."""
         b, t, n, _ = visual.shape
         act = self.action_encoder(actions)[:, :, None].expand(b, t, n, -1)
         x = torch.cat([visual, proprio, act], dim=-1).reshape(b, t * n, -1)
         out = self.predictor(x).reshape(b, t, n, -1)
+        if last_only:
+            out = out[:, -1:]
         c = self.config
         return out[..., : c.enc_dim], out[..., c.enc_dim : c.enc_dim + c.proprio_emb_dim]
