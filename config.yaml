@@ -91,6 +91,12 @@ budget:
   sizes: [2, 4, 8, 12]
   draws: 200
   scorers: [official_l2, probe, hard_baseline, context_alignment]
+# The encoder-swap visual examples (results/figures/vjepa_mirage_examples.*): the backbone whose
+# scores pick the shown candidate, and how many evenly spaced states of each rollout are drawn.
+examples:
+  variant: vjepa
+  frames: 6
+  size: 96
 # Official mode (models: official): the released checkpoints and their dims. DATA_STATS are the
 # released normalisation statistics per env dimension; only Push-T's action statistics are
 # known to this project (DINO-WM's pusht_dset.py); the rest stay null, and official scoring of

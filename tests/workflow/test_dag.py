@@ -13,6 +13,7 @@ import pytest
 from conftest import REPO, Workflow, copy_repo, make_checkpoint_source, scheduled_jobs
 
 from arcbench.config import load_yaml
+from arcbench.figures import FIGURES
 from arcbench.store import sha256_file
 
 CHECKPOINT = "resources/checkpoints/local_test.pth"
@@ -47,6 +48,17 @@ def test_prov_text_and_dot(smoke: Workflow) -> None:
 def test_prov_of_a_non_artifact_exits_2(smoke: Workflow) -> None:
     proc = smoke.arcbench("prov", "overlay.yaml")
     assert proc.returncode == 2 and "not a workflow artifact" in proc.stderr
+
+
+def test_every_figure_is_built_from_its_table(smoke: Workflow) -> None:
+    built = {p.stem for p in (smoke.workdir / "results" / "figures").glob("*.png")}
+    assert built == {*FIGURES, "vjepa_mirage_examples"}  # the workflow's list is the module's
+    for name in FIGURES:
+        proc = smoke.arcbench("prov", f"results/figures/{name}.pdf", "--json")
+        assert proc.returncode == 0, proc.stderr
+        job = json.loads(proc.stdout)["job"]
+        assert job["rule"] == "figure"
+        assert [i["path"] for i in job["inputs"]] == [f"results/tables/{name}.csv"]
 
 
 def test_store_of_the_smoke_build_verifies(smoke: Workflow) -> None:
@@ -109,7 +121,11 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/store.py": {},  # infrastructure: never reruns anything
         "src/arcbench/tracing.py": {},  # infrastructure: how opens are recorded
-        "src/arcbench/metrics.py": {**model_tables, **probe_chain, "topology_stress": 1},
+        "src/arcbench/metrics.py": {
+            **model_tables,
+            **probe_chain,
+            **one("topology_stress", "figure_examples"),
+        },
         "src/arcbench/audits.py": one(
             "family_decomposition",
             "maze_mirage",
@@ -123,6 +139,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "vjepa_encoder_swap", "family_decomposition", "paper_comparison"
         ),
         "src/arcbench/comparison.py": one("paper_comparison"),
+        "src/arcbench/figures.py": {"figure": len(FIGURES), "figure_examples": 1},
+        "src/arcbench/examples.py": one("figure_examples"),
         "src/arcbench/probe.py": probe_chain,
         "src/arcbench/budget.py": one("cem_budget"),
         "src/arcbench/repair.py": one(
@@ -133,11 +151,12 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "leakage_audit_all": 1,
             **{k: 1 for k in model_tables},
             **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
+            "figure_examples": 1,
         },
         "src/arcbench/objectives.py": {
             **after_scores,
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
-            "topology_stress": 1,
+            **one("topology_stress", "figure_examples"),
             "leakage_audit": audits,
         },
         "src/arcbench/execution.py": {
@@ -145,7 +164,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "diagnostic_score": topology,
             **model_tables,
             **probe_chain,
-            "topology_stress": 1,
+            **one("topology_stress", "figure_examples"),
             "leakage_audit": probe_envs + topology,
         },
         "src/arcbench/envs/grids.py": {  # U-Maze, FourRooms
@@ -159,6 +178,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **models,
             **after_scores,
             "leakage_audit": score_jobs + probe_envs,
+            "figure_examples": 1,
         },
         "src/arcbench/envs/wall.py": {
             "candidate_pool": n_pools["wall"],
@@ -175,13 +195,15 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "candidate_pool": total,
             "candidate_costs": total,
             "diagnostic_score": topology,
-            "topology_stress": 1,
+            **one("topology_stress", "figure_examples"),
             **models,
             **after_scores,
             "leakage_audit": audits,
         },
     }
     for module, expected in cases.items():
+        redrawn = sum(name in expected for name in FIGURES)  # a figure reruns with its table
+        expected = {**expected, "figure": redrawn} if redrawn else expected
         path = smoke.repo / module
         original = path.read_text()
         try:

@@ -28,6 +28,9 @@ if Path(arcbench.__file__).resolve().parent != (REPO / "src" / "arcbench").resol
     )
 
 SCALE = config["scale"]
+# The figures, each named for the table it draws (arcbench.figures.FIGURES; not imported here,
+# so that parsing the DAG does not load matplotlib).
+FIGURES = ("official_audits", "topology_stress", "cem_budget")
 # A relative lock folder is the checkout's (committed locks), whatever the working directory.
 LOCKS = (
     Path(config["locks"])
@@ -470,6 +473,33 @@ def encoder_swap_inputs(wildcards):
     return audited_files(encoder_swap_entries(wildcards))
 
 
+def examples_entries(wildcards):
+    """The test pools of Push-T and MetaWorld scored by the examples' backbone variant."""
+    return pool_entries(VARIANT_ENVS, [backbone_model(config["examples"]["variant"])])
+
+
+def examples_inputs(wildcards):
+    return audited_files(examples_entries(wildcards))
+
+
+def examples_settings(wildcards):
+    ex = config["examples"]
+    return {
+        "frames": ex["frames"],
+        "size": ex["size"],
+        "label": f"{BACKBONES[ex['variant']]} + official_l2",
+        "env_settings": pool_env_settings(config),
+    }
+
+
+def examples_fingerprint(wildcards):
+    """The script's imports plus the simulators it replays candidates in."""
+    return code_fingerprint(
+        str(REPO / "workflow" / "scripts" / "figure_examples.py"),
+        *(ENV_MODULES[env] for env in VARIANT_ENVS),
+    )
+
+
 # The paper's numbers, transcribed once (a committed file of the checkout).
 PAPER_NUMBERS = str(REPO / "workflow" / "data" / "paper_numbers.csv")
 
@@ -641,10 +671,21 @@ def all_targets():
         + ["results/audits/reruns.json", "results/tables/topology_stress.csv"]
         + ["results/tables/cem_budget.csv"]
         + ["results/tables/paper_comparison.csv"]
+        + [
+            f"results/figures/{name}.{ext}"
+            for name in FIGURES
+            for ext in ("pdf", "png")
+        ]
+        + (
+            [f"results/figures/vjepa_mirage_examples.{ext}" for ext in ("pdf", "png")]
+            if MODEL == "local"
+            else []
+        )
     )
 
 
 wildcard_constraints:
+    figure="|".join(FIGURES),
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
     model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic",

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples]
 properties:
   scale:
     description: which counts to use
@@ -226,6 +226,14 @@ properties:
       sizes: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
       draws: {type: integer, minimum: 1}
       scorers: {type: array, items: {type: string}, minItems: 1}
+  examples:
+    type: object
+    additionalProperties: false
+    required: [variant, frames, size]
+    properties:
+      variant: {enum: [dinov2, vjepa, random]}
+      frames: {type: integer, minimum: 2}
+      size: {type: integer, minimum: 16}
   official:
     type: object
     additionalProperties: false

@@ -1,0 +1,29 @@
+"""The encoder-swap visual examples: per env, a representative misranked anchor, the latent
+pick and the best candidate replayed in the simulator and rendered (arcbench.examples)."""
+
+from arcbench import examples, tables
+from arcbench.figures import render
+from arcbench.provenance import job
+
+with job(snakemake) as j:
+    s = snakemake.params.settings
+    shown = [
+        examples.build(
+            entry["env"],
+            s["env_settings"],
+            *(
+                tables.read(kind, entry[kind])
+                for kind in ("anchors", "candidates", "scores", "costs")
+            ),
+            s["frames"],
+            s["size"],
+        )
+        for entry in snakemake.params.entries
+    ]
+    for ex in shown:
+        print(
+            f"{ex.env}: anchor {ex.anchor_id}, pick {ex.picked} ({ex.picked_cost:.4f}), best {ex.best} ({ex.best_cost:.4f})"
+        )
+    pdf, png = render(examples.draw(shown, s["label"]))
+    j.write_bytes(snakemake.output.pdf, pdf)
+    j.write_bytes(snakemake.output.png, png)
