@@ -31,11 +31,17 @@ SCALE = config["scale"]
 # The figures, each named for the table it draws (arcbench.figures.FIGURES; not imported here,
 # so that parsing the DAG does not load matplotlib).
 FIGURES = ("official_audits", "topology_stress", "cem_budget")
-# A relative lock folder is the checkout's (committed locks), whatever the working directory.
+# A relative lock folder is the checkout's (committed locks), whatever the working directory;
+# it stays relative when the working directory is the checkout, so that run records (which
+# name their inputs) are the same in every clone.
 LOCKS = (
     Path(config["locks"])
     if Path(config["locks"]).is_absolute()
-    else REPO / config["locks"]
+    else (
+        Path(config["locks"])
+        if REPO.resolve() == Path.cwd().resolve()
+        else REPO / config["locks"]
+    )
 )
 try:
     validate_config(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
