@@ -96,7 +96,10 @@ def run() -> list[tuple[str, str, float, float, str]]:
     rows = []
     for env_name in ANCHORS:
         raw, ours = _raw(env_name), _ours(env_name)
-        rows.append(
-            (f"true-cost execution: {env_name}", "env steps/s", ours, raw, "vs raw step loop")
-        )
+        note = "vs raw step loop"
+        if env_name in ("umaze", "fourrooms"):
+            # The grid step is a few array ops; the true cost is a breadth-first search per
+            # goal (the geodesic the topology audit needs), which the bare step loop skips.
+            note += " (ours adds the BFS geodesic per goal)"
+        rows.append((f"true-cost execution: {env_name}", "env steps/s", ours, raw, note))
     return rows
