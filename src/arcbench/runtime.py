@@ -12,6 +12,8 @@ import sys
 
 import numpy as np
 
+from arcbench.errors import ConfigError
+
 THREAD_ENV_VARS = (
     "OMP_NUM_THREADS",
     "OPENBLAS_NUM_THREADS",
@@ -32,10 +34,21 @@ def configure_threads(threads: int) -> None:
         configure_torch(threads)
 
 
-def configure_torch(threads: int) -> None:
-    """Deterministic torch on `threads` intra-op threads (call after importing torch)."""
+def configure_torch(threads: int, device: str = "cpu") -> None:
+    """Deterministic torch on `threads` intra-op threads, on `device` (config key `device`).
+
+    Deterministic mode on a GPU needs cuBLAS's fixed workspace, which must be set before CUDA
+    starts; a `cuda` config on a machine without one stops here, by name, rather than deep in
+    the first tensor move.
+    """
+    os.environ.setdefault("CUBLAS_WORKSPACE_CONFIG", ":4096:8")
     import torch
 
+    if device == "cuda" and not torch.cuda.is_available():
+        raise ConfigError(
+            f"config key 'device': expected a usable CUDA device for 'cuda', but torch "
+            f"{torch.__version__} sees none; set `device: cpu`"
+        )
     torch.set_num_threads(threads)
     torch.use_deterministic_algorithms(True)
     torch.set_flush_denormal(True)  # avoids 100x slow-downs when CEM samples concentrate

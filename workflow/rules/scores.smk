@@ -46,6 +46,7 @@ rule reproducibility:
         code=fingerprint("reproducibility.py"),
         tables=reproducibility_tables,
         env_settings=env_settings,
+        device=config["device"],
     script:
         "../scripts/reproducibility.py"
 

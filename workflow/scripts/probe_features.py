@@ -10,8 +10,8 @@ from arcbench.provenance import job
 from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
-    configure_torch(snakemake.threads)
     settings = snakemake.params.settings
+    configure_torch(snakemake.threads, settings["device"])
     anchors = tables.read("anchors", snakemake.input.anchors)
     candidates = tables.read("candidates", snakemake.input.candidates)
     model = load_world_model(

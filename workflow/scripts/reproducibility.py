@@ -11,7 +11,7 @@ from arcbench.provenance import job
 from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
-    configure_torch(snakemake.threads)
+    configure_torch(snakemake.threads, snakemake.params.device)
     report = []
     for entry in snakemake.params.tables:
         settings = entry["settings"]

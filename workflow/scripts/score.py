@@ -11,8 +11,8 @@ from arcbench.runtime import configure_torch
 from arcbench.store import sha256_file
 
 with job(snakemake) as j:
-    configure_torch(snakemake.threads)
     settings = snakemake.params.settings
+    configure_torch(snakemake.threads, settings["device"])
     anchors = tables.read("anchors", snakemake.input.anchors)
     candidates = tables.read("candidates", snakemake.input.candidates)
     model = load_world_model(

@@ -10,8 +10,8 @@ from arcbench.provenance import job
 from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
-    configure_torch(snakemake.threads)
     settings = snakemake.params.settings
+    configure_torch(snakemake.threads, settings["device"])
     images = np.load(snakemake.input.data)["images"]  # [trajectories, frames, H, W, 3]
     frames = images.reshape(-1, *images.shape[-3:])
     config = ViTConfig(**settings["arch"])

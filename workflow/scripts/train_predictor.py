@@ -16,8 +16,8 @@ from arcbench.provenance import job
 from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
-    configure_torch(snakemake.threads)
     settings = snakemake.params.settings
+    configure_torch(snakemake.threads, settings["device"])
     data = np.load(snakemake.input.data)
     stats = json.loads(Path(snakemake.input.stats).read_text())
     encoder = DinoVisionTransformer(ViTConfig(**settings["encoder_arch"]))
