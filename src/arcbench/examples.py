@@ -3,9 +3,9 @@ the latent objective ranks first and the candidate with the lowest true cost, bo
 in the simulator from the same start and rendered along the way.
 
 The anchor is the wrong anchor of median top-1 regret, a representative failure rather than the
-worst one (see `representative_anchor`). Re-execution must reproduce the executed cost stored in the pool's cost table; a
-replay that disagrees is an error, because a picture of a different trajectory than the one the
-audit scored would be a false illustration.
+worst one (see `representative_anchor`). Re-execution must reproduce the executed cost stored in
+the pool's cost table; a replay that disagrees is an error, because a picture of a different
+trajectory than the one the audit scored would be a false illustration.
 """
 
 from __future__ import annotations

@@ -22,7 +22,8 @@ with job(snakemake) as j:
     ]
     for ex in shown:
         print(
-            f"{ex.env}: anchor {ex.anchor_id}, pick {ex.picked} ({ex.picked_cost:.4f}), best {ex.best} ({ex.best_cost:.4f})"
+            f"{ex.env}: anchor {ex.anchor_id}, pick {ex.picked} ({ex.picked_cost:.4f}), "
+            f"best {ex.best} ({ex.best_cost:.4f})"
         )
     pdf, png = render(examples.draw(shown, s["label"]))
     j.write_bytes(snakemake.output.pdf, pdf)
