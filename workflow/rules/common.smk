@@ -54,9 +54,10 @@ except ConfigError as err:
     raise WorkflowError(str(err))
 
 
-def fingerprint(script):
-    """Code fingerprint of a workflow script (see arcbench.fingerprint)."""
-    return code_fingerprint(str(REPO / "workflow" / "scripts" / script))
+def fingerprint(script, *modules):
+    """Code fingerprint of a workflow script plus `modules` it reaches only by name, such as the
+    simulators of a registry (see arcbench.fingerprint)."""
+    return code_fingerprint(str(REPO / "workflow" / "scripts" / script), *modules)
 
 
 def env_fingerprint(script):
@@ -64,9 +65,7 @@ def env_fingerprint(script):
     edit to one simulator reruns that env's jobs only."""
 
     def code(wildcards):
-        return code_fingerprint(
-            str(REPO / "workflow" / "scripts" / script), ENV_MODULES[wildcards.env]
-        )
+        return fingerprint(script, ENV_MODULES[wildcards.env])
 
     return code
 
@@ -496,14 +495,6 @@ def examples_settings(wildcards):
         "label": f"{BACKBONES[ex['variant']]} + official_l2",
         "env_settings": pool_env_settings(config),
     }
-
-
-def examples_fingerprint(wildcards):
-    """The script's imports plus the simulators it replays candidates in."""
-    return code_fingerprint(
-        str(REPO / "workflow" / "scripts" / "figure_examples.py"),
-        *(ENV_MODULES[env] for env in VARIANT_ENVS),
-    )
 
 
 # The paper's numbers, transcribed once (a committed file of the checkout).

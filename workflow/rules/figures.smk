@@ -28,7 +28,10 @@ rule figure_examples:
     conda:
         "../envs/arcbench.yaml"
     params:
-        code=examples_fingerprint,
+        # the script's imports plus the simulators it replays candidates in
+        code=fingerprint(
+            "figure_examples.py", *(ENV_MODULES[env] for env in VARIANT_ENVS)
+        ),
         entries=examples_entries,
         settings=examples_settings,
     script:
