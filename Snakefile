@@ -6,6 +6,7 @@ configfile: workflow.source_path("config.yaml")
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/targets.smk"
 include: "workflow/rules/checkpoints.smk"
 include: "workflow/rules/datasets.smk"
 include: "workflow/rules/models.smk"

@@ -13,10 +13,10 @@ import numpy as np
 import pyarrow.parquet as pq
 
 from arcbench import runtime
-from arcbench.candidates import PoolSpec, make_pool
-from arcbench.config import load_yaml
 from arcbench.envs.registry import env_factory, make_env
-from arcbench.execution import execute_pool
+from arcbench.infra.config import load_yaml
+from arcbench.pools.candidates import PoolSpec, make_pool
+from arcbench.pools.execution import execute_pool
 
 SETTINGS = {"grid_k": 4}
 ANCHORS = {"pointmaze": 64, "wall": 64, "pusht": 4, "metaworld": 4, "umaze": 64, "fourrooms": 32}

@@ -23,14 +23,14 @@ import pyarrow.parquet as pq
 import torch
 from torch.utils.flop_counter import FlopCounterMode, sdpa_flop_count
 
-from arcbench import scorers
-from arcbench.candidates import PoolSpec, make_pool
-from arcbench.config import load_yaml
 from arcbench.envs.pusht import PushTEnv
+from arcbench.infra.config import load_yaml
+from arcbench.models import scorers
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
 from arcbench.models.rollout import unroll
 from arcbench.models.world_model import WorldModel
+from arcbench.pools.candidates import PoolSpec, make_pool
 from arcbench.runtime import configure_torch
 
 REPEATS = 3

@@ -15,7 +15,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from arcbench.store import CHUNK, Store
+from arcbench.infra.store import CHUNK, Store
 
 SIZE = 128 << 20
 REPEATS = 7

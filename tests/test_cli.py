@@ -9,8 +9,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from arcbench import tables
 from arcbench.cli import main
+from arcbench.formats import tables
 
 
 def _stored_pool(results: Path) -> None:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch
 
-from arcbench.errors import ConfigError
+from arcbench.infra.errors import ConfigError
 from arcbench.runtime import configure_torch, rng
 
 

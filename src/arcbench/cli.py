@@ -13,9 +13,11 @@ from pathlib import Path
 
 import yaml
 
-from arcbench.errors import ArcbenchError
-from arcbench.provenance import Records, format_dot, format_tree, gc, lineage
-from arcbench.store import Store, resolve_root
+from arcbench.infra.errors import ArcbenchError
+from arcbench.infra.gc import gc
+from arcbench.infra.lineage import format_dot, format_tree, lineage
+from arcbench.infra.records import Records
+from arcbench.infra.store import Store, resolve_root
 
 
 def _store(args: argparse.Namespace) -> Store:
@@ -81,9 +83,9 @@ def cmd_prov(args: argparse.Namespace) -> int:
 
 
 def cmd_lock_issue(args: argparse.Namespace) -> int:
-    from arcbench import locks
-    from arcbench.candidates import env_settings, make_pool, spec_from_config
-    from arcbench.config import load_config
+    from arcbench.infra.config import load_config
+    from arcbench.pools import locks
+    from arcbench.pools.candidates import env_settings, make_pool, spec_from_config
 
     repo = Path(__file__).resolve().parents[2]
     config = load_config(
@@ -102,19 +104,23 @@ def cmd_lock_issue(args: argparse.Namespace) -> int:
 
 
 def cmd_audit(args: argparse.Namespace) -> int:
-    from arcbench import tables
-    from arcbench.audits import anchor_metrics, summarise_anchors, user_scores
-    from arcbench.report import to_csv
+    from arcbench import layout
+    from arcbench.audit.summaries import anchor_metrics, summarise_anchors, user_scores
+    from arcbench.formats import tables
+    from arcbench.report.writers import to_csv
 
-    pool = Path(args.results) / "candidates" / args.env / args.split
-    if not pool.is_dir():
+    pool = {
+        name: layout.path(name, args.results, env=args.env, split=args.split)
+        for name in ("anchors", "costs")
+    }
+    if not Path(pool["costs"]).is_file():
         raise ArcbenchError(
-            f"{pool}: no stored pool for env '{args.env}', split '{args.split}' "
-            f"(build it first: snakemake {pool}/costs.parquet)"
+            f"{pool['costs']}: no stored pool for env '{args.env}', split '{args.split}' "
+            f"(build it first: snakemake {layout.path('costs', env=args.env, split=args.split)})"
         )
-    costs = tables.read("costs", pool / "costs.parquet")
+    costs = tables.read("costs", pool["costs"])
     scores, costs = user_scores(args.scores, costs)
-    per = anchor_metrics(scores, costs, tables.read("anchors", pool / "anchors.parquet"))
+    per = anchor_metrics(scores, costs, tables.read("anchors", pool["anchors"]))
     row = summarise_anchors(per, args.level, args.resamples, args.seed)
     row = {"scores": args.scores, "env": args.env, "split": args.split, **row}
     out = Path(args.out or Path(args.scores).with_suffix(".audit.csv").name)

@@ -12,7 +12,7 @@ import sys
 
 import numpy as np
 
-from arcbench.errors import ConfigError
+from arcbench.infra.errors import ConfigError
 
 THREAD_ENV_VARS = (
     "OMP_NUM_THREADS",

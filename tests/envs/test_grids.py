@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from arcbench.envs.grids import GridEnv, refine
-from arcbench.envs.layouts import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
+from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
 
 # A hand-made layout: a wall with one gap at the bottom.
 #   . # .

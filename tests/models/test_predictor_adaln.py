@@ -8,6 +8,7 @@ import pytest
 import torch
 from parity import check_recipe, load, recipe
 
+from arcbench.models.objectives import official_l2
 from arcbench.models.predictor_adaln import (
     AdaLNConfig,
     AdaLNPredictor,
@@ -16,7 +17,6 @@ from arcbench.models.predictor_adaln import (
     rope_3d,
 )
 from arcbench.models.rollout import unroll
-from arcbench.objectives import official_l2
 
 
 @pytest.fixture(scope="module")

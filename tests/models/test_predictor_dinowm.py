@@ -10,10 +10,10 @@ import torch
 
 from arcbench.models.checkpoint import save_bytes
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
+from arcbench.models.objectives import official_l2
 from arcbench.models.predictor_adaln import ProprioEncoder
 from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
 from arcbench.models.world_model import load_world_model
-from arcbench.objectives import official_l2
 
 
 def test_released_key_names_shapes_and_size() -> None:

@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 from conftest import REPO, Workflow, copy_repo, make_checkpoint_source, scheduled_jobs
 
-from arcbench.config import load_yaml
-from arcbench.figures import FIGURES
-from arcbench.store import sha256_file
+from arcbench.infra.config import load_yaml
+from arcbench.infra.store import sha256_file
+from arcbench.report.figures import FIGURES
 
 CHECKPOINT = "resources/checkpoints/local_test.pth"
 

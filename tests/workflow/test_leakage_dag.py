@@ -9,7 +9,7 @@ from pathlib import Path
 
 from conftest import Workflow
 
-from arcbench.store import sha256_file
+from arcbench.infra.store import sha256_file
 
 
 def test_real_pipeline_reports_no_leak(smoke: Workflow) -> None:

@@ -12,7 +12,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from conftest import Workflow
 
-from arcbench.store import sha256_file
+from arcbench.infra.store import sha256_file
 
 
 def _copy(smoke: Workflow, tmp_path: Path) -> Workflow:

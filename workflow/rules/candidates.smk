@@ -1,12 +1,33 @@
 # Stage: anchors and fixed candidate pools, and - as a separate artifact - their executed costs.
 
 
+def pool_spec(wildcards):
+    """The pool of one env x split at the configured scale, as plain params."""
+    return POOLS[(wildcards.env, wildcards.split)].as_params()
+
+
+def useful_tau(wildcards):
+    return config["envs"]["useful_tau"][wildcards.env]
+
+
+def lock_file(wildcards):
+    """The committed lock of the test split (a missing one is reported by the job)."""
+    if wildcards.split != "test":
+        return []
+    lock = LOCKS / SCALE / f"{wildcards.env}.json"
+    return [str(lock)] if lock.is_file() else []
+
+
+def lock_settings(wildcards):
+    return {"dir": str(LOCKS), "scale": SCALE}
+
+
 rule candidate_pool:
     input:
         lock=lock_file,
     output:
-        anchors="results/candidates/{env}/{split}/anchors.parquet",
-        candidates="results/candidates/{env}/{split}/candidates.parquet",
+        anchors=P.anchors,
+        candidates=P.candidates,
     log:
         "logs/candidate_pool/{env}/{split}.log",
     benchmark:
@@ -26,10 +47,10 @@ rule candidate_pool:
 
 rule candidate_costs:
     input:
-        anchors="results/candidates/{env}/{split}/anchors.parquet",
-        candidates="results/candidates/{env}/{split}/candidates.parquet",
+        anchors=P.anchors,
+        candidates=P.candidates,
     output:
-        "results/candidates/{env}/{split}/costs.parquet",
+        P.costs,
     log:
         "logs/candidate_costs/{env}/{split}.log",
     benchmark:

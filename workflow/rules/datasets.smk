@@ -2,10 +2,16 @@
 # normalisation statistics, collected in the real simulators.
 
 
+def dataset_spec(wildcards):
+    """Size of one env's offline dataset at the configured scale."""
+    entry = config["scales"][SCALE]["datasets"][wildcards.env]
+    return {"env": wildcards.env, "image_size": config["envs"]["image_size"], **entry}
+
+
 rule dataset:
     output:
-        data="results/datasets/{env}/data.npz",
-        stats="results/datasets/{env}/stats.json",
+        data=P.dataset,
+        stats=P.dataset_stats,
     log:
         "logs/dataset/{env}.log",
     benchmark:

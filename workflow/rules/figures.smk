@@ -1,12 +1,27 @@
 # Stage: the paper's figures (results/figures/*.{pdf,png}), each drawn from its result table.
 
 
+def examples_entries(wildcards):
+    """The test pools of Push-T and MetaWorld scored by the examples' backbone variant."""
+    return pool_entries(VARIANT_ENVS, [backbone_model(config["examples"]["variant"])])
+
+
+def examples_settings(wildcards):
+    ex = config["examples"]
+    return {
+        "frames": ex["frames"],
+        "size": ex["size"],
+        "label": f"{BACKBONES[ex['variant']]} + official_l2",
+        "env_settings": pool_env_settings(config),
+    }
+
+
 rule figure:
     input:
-        "results/tables/{figure}.csv",
+        P.table_csv.format(table="{figure}"),
     output:
-        pdf="results/figures/{figure}.pdf",
-        png="results/figures/{figure}.png",
+        pdf=P.figure_pdf,
+        png=P.figure_png,
     log:
         "logs/figure/{figure}.log",
     conda:
@@ -19,10 +34,10 @@ rule figure:
 
 rule figure_examples:
     input:
-        examples_inputs,
+        audited(examples_entries),
     output:
-        pdf="results/figures/vjepa_mirage_examples.pdf",
-        png="results/figures/vjepa_mirage_examples.png",
+        pdf=path("figure_pdf", figure="vjepa_mirage_examples"),
+        png=path("figure_png", figure="vjepa_mirage_examples"),
     log:
         "logs/figure_examples/all.log",
     conda:

@@ -1,12 +1,91 @@
 # Stage: local stand-in world models, trained per env on its offline dataset: the encoder
 # (masked-latent pre-training against an EMA target), then the predictor on its frozen latents.
+# Also which encoder and predictor files a model name stands for (local or released).
+
+
+def encoder_arch():
+    return {
+        **config["local_models"]["encoder"],
+        "img_size": config["envs"]["image_size"],
+    }
+
+
+def encoder_settings(wildcards):
+    """Architecture and budget of one local encoder (the image size is the datasets')."""
+    lm = config["local_models"]
+    return {
+        "arch": encoder_arch(),
+        "objective": ENCODER_OBJECTIVES[wildcards.variant],
+        "steps": config["scales"][SCALE]["training"]["encoder_steps"],
+        "batch": lm["encoder_batch"],
+        "lr": lm["encoder_lr"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+def predictor_settings(wildcards):
+    """Architecture and budget of one local predictor; the undertraining sweep sets its epochs."""
+    lm = config["local_models"]
+    epochs = getattr(wildcards, "epochs", None)
+    default = config["scales"][SCALE]["training"]["predictor_epochs"]
+    return {
+        "encoder_arch": encoder_arch(),
+        "arch": lm["predictor"],
+        "epochs": int(epochs) if epochs else default,
+        "batch": lm["predictor_batch"],
+        "lr": lm["predictor_lr"],
+        "hist": lm["hist"],
+        "rollout_steps": lm["rollout_steps"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+def local_model(name):
+    """Model name -> (encoder variant, predictor template): `local` is the main local model,
+    `local_<variant>` an encoder-swap variant, `local_ep<N>` the undertraining sweep's
+    N-epoch predictor on the main encoder."""
+    variant, predictor = config["local_models"]["variant"], {}
+    suffix = name.removeprefix("local").removeprefix("_")
+    if suffix.startswith("ep"):
+        predictor = {"epochs": suffix.removeprefix("ep")}
+    elif suffix:
+        variant = suffix
+    return variant, predictor
+
+
+def model_files(wildcards):
+    """Encoder and predictor of the scored model: trained locally, or the fetched releases."""
+    if wildcards.model.startswith("local"):
+        variant, epochs = local_model(wildcards.model)
+        where = {"env": wildcards.env, "variant": variant}
+        return {
+            "encoder": path("encoder", **where),
+            "predictor": path(
+                "predictor_epochs" if epochs else "predictor", **where, **epochs
+            ),
+        }
+    official = config["official"]
+    name = official["envs"][wildcards.env]["checkpoint"]
+    return {
+        "encoder": path("checkpoint", name=official["encoder"]["checkpoint"]),
+        "predictor": path("checkpoint", name=name),
+    }
+
+
+def backbone_model(variant):
+    """The model name of a local encoder-swap variant (the main variant is `local`)."""
+    return (
+        "local" if variant == config["local_models"]["variant"] else f"local_{variant}"
+    )
 
 
 rule train_encoder:
     input:
-        data="results/datasets/{env}/data.npz",
+        data=P.dataset,
     output:
-        "results/models/{env}/{variant}/encoder.pth",
+        P.encoder,
     log:
         "logs/train_encoder/{env}/{variant}.log",
     benchmark:
@@ -23,11 +102,11 @@ rule train_encoder:
 
 rule train_predictor:
     input:
-        data="results/datasets/{env}/data.npz",
-        stats="results/datasets/{env}/stats.json",
-        encoder="results/models/{env}/{variant}/encoder.pth",
+        data=P.dataset,
+        stats=P.dataset_stats,
+        encoder=P.encoder,
     output:
-        "results/models/{env}/{variant}/predictor.pth",
+        P.predictor,
     log:
         "logs/train_predictor/{env}/{variant}.log",
     benchmark:
@@ -44,7 +123,7 @@ rule train_predictor:
 
 use rule train_predictor as train_predictor_epochs with:
     output:
-        "results/models/{env}/{variant}/predictor_ep{epochs}.pth",
+        P.predictor_epochs,
     log:
         "logs/train_predictor_epochs/{env}/{variant}/ep{epochs}.log",
     benchmark:

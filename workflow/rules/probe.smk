@@ -2,13 +2,84 @@
 # selection on train/val; one evaluation of the locked test split per selection.
 
 
+def probe_model_files(wildcards):
+    """The frozen world model whose latents the probe's hard baseline reads."""
+    return model_files(Namespace(env=wildcards.env, model=MODEL))
+
+
+def probe_score_settings(wildcards):
+    return score_settings(Namespace(env=wildcards.env, model=MODEL))
+
+
+def probe_split_files(splits, costs):
+    """Input function: anchors, candidates and latent features (and costs) of some splits."""
+
+    def files(wildcards):
+        out = {}
+        for split in splits:
+            where = {"env": wildcards.env, "split": split}
+            out[f"{split}_anchors"] = path("anchors", **where)
+            out[f"{split}_candidates"] = path("candidates", **where)
+            out[f"{split}_latent"] = path("latent_features", **where)
+            if costs:
+                out[f"{split}_costs"] = path("costs", **where)
+        return out
+
+    return files
+
+
+def probe_settings(wildcards):
+    """The probe grid and this env's hard-baseline grid."""
+    return {
+        "grid": config["probe"]["grid"],
+        "hard": config["probe"]["hard"][wildcards.env],
+    }
+
+
+def selection_audit_entries(wildcards):
+    return [
+        {
+            "env": env,
+            "selection": path("selection", env=env),
+            "alternatives": path("alternatives", env=env),
+            "costs": path("costs", env=env, split="test"),
+        }
+        for env in config["probe"]["envs"]
+    ]
+
+
+def selection_audit_inputs(wildcards):
+    keys = ("selection", "alternatives", "costs")
+    return entry_files(selection_audit_entries(wildcards), keys) + [
+        leakage_file("probe", env) for env in config["probe"]["envs"]
+    ]
+
+
+def probe_rerun_entries(wildcards):
+    """Per probe domain, every split's pool files and latent features, and the locked
+    evaluation's stored test score tables."""
+    entries = []
+    for env in config["probe"]["envs"]:
+        files = probe_split_files(("train", "val", "test"), costs=True)(
+            Namespace(env=env)
+        )
+        stored = {n: probe_scores(env, n) for n in PROBE_SCORERS}
+        entries.append({"env": env, **files, **stored})
+    return entries
+
+
+def probe_rerun_inputs(wildcards):
+    entries = probe_rerun_entries(wildcards)
+    return sorted({v for e in entries for k, v in e.items() if k != "env"})
+
+
 rule probe_features:
     input:
         unpack(probe_model_files),
-        anchors="results/candidates/{env}/{split}/anchors.parquet",
-        candidates="results/candidates/{env}/{split}/candidates.parquet",
+        anchors=P.anchors,
+        candidates=P.candidates,
     output:
-        "results/probe/{env}/{split}/latent_features.npz",
+        P.latent_features,
     log:
         "logs/probe_features/{env}/{split}.log",
     benchmark:
@@ -29,7 +100,7 @@ rule probe_select:
     input:
         unpack(probe_split_files(("train", "val"), costs=True)),
     output:
-        "results/probe/{env}/selection.json",
+        P.selection,
     log:
         "logs/probe_select/{env}.log",
     benchmark:
@@ -50,14 +121,11 @@ rule probe_evaluate:
     input:
         unpack(probe_split_files(("train",), costs=True)),
         unpack(probe_split_files(("test",), costs=False)),
-        selection="results/probe/{env}/selection.json",
+        selection=P.selection,
     output:
-        **{
-            name: f"results/scores/{{env}}/test/probe/{name}.parquet"
-            for name in PROBE_SCORERS
-        },
-        alternatives="results/probe/{env}/test/alternatives.parquet",
-        terminals="results/probe/{env}/test/predicted_terminals.parquet",
+        **{name: probe_scores("{env}", name) for name in PROBE_SCORERS},
+        alternatives=P.alternatives,
+        terminals=P.terminals,
     log:
         "logs/probe_evaluate/{env}.log",
     benchmark:
@@ -77,7 +145,7 @@ rule selection_audit:
     input:
         selection_audit_inputs,
     output:
-        "results/audits/selection.json",
+        P.selection_audit,
     log:
         "logs/selection_audit/all.log",
     conda:
@@ -93,7 +161,7 @@ rule probe_reruns:
     input:
         probe_rerun_inputs,
     output:
-        "results/audits/reruns.json",
+        P.reruns,
     log:
         "logs/probe_reruns/all.log",
     benchmark:

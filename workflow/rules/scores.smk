@@ -3,16 +3,64 @@
 # encoded observations and most of the unroll.
 
 
+def score_settings(wildcards):
+    """How a pool is scored; for official models also the released dims and DATA_STATS."""
+    local = wildcards.model.startswith("local")
+    settings = {
+        "device": config["device"],
+        "batch": config["scoring"]["batch"],
+        "source": "trained locally in this DAG" if local else "official release",
+        "official": {
+            "alpha": config["scoring"]["alpha"],
+            "ctxt_window": config["scoring"]["ctxt_window"],
+        },
+    }
+    if wildcards.model == "official":
+        settings["official"]["arch"] = official_arch(config["official"], wildcards.env)
+        settings["official"]["data_stats"] = official_data_stats(
+            config["official"], wildcards.env
+        )
+    return settings
+
+
+def reproducibility_tables(wildcards):
+    """One entry per stored official_l2 score table: the files and settings to re-score it."""
+    entries = []
+    for env in config["scoring"]["envs"]:
+        for split in config["scoring"]["splits"]:
+            w = Namespace(env=env, split=split, model=MODEL)
+            entries.append(
+                {
+                    "env": env,
+                    "scorer": "official_l2",
+                    "scores": path(
+                        "scores",
+                        env=env,
+                        split=split,
+                        model=MODEL,
+                        scorer="official_l2",
+                    ),
+                    "anchors": path("anchors", env=env, split=split),
+                    "candidates": path("candidates", env=env, split=split),
+                    **model_files(w),
+                    "settings": score_settings(w),
+                }
+            )
+    return entries
+
+
+def reproducibility_inputs(wildcards):
+    keys = ("scores", "anchors", "candidates", "encoder", "predictor")
+    return entry_files(reproducibility_tables(wildcards), keys)
+
+
 rule score:
     input:
         unpack(model_files),
-        anchors="results/candidates/{env}/{split}/anchors.parquet",
-        candidates="results/candidates/{env}/{split}/candidates.parquet",
+        anchors=P.anchors,
+        candidates=P.candidates,
     output:
-        expand(
-            "results/scores/{{env}}/{{split}}/{{model}}/{scorer}.parquet",
-            scorer=config["scoring"]["scorers"],
-        ),
+        expand(P.scores, scorer=config["scoring"]["scorers"], allow_missing=True),
     log:
         "logs/score/{env}/{split}/{model}.log",
     benchmark:
@@ -34,7 +82,7 @@ rule reproducibility:
     input:
         reproducibility_inputs,
     output:
-        "results/audits/reproducibility.json",
+        P.reproducibility,
     log:
         "logs/reproducibility/all.log",
     benchmark:
@@ -53,13 +101,10 @@ rule reproducibility:
 
 rule diagnostic_score:
     input:
-        anchors="results/candidates/{env}/test/anchors.parquet",
-        costs="results/candidates/{env}/test/costs.parquet",
+        anchors=path("anchors", env="{env}", split="test"),
+        costs=path("costs", env="{env}", split="test"),
     output:
-        expand(
-            "results/scores/{{env}}/test/diagnostic/{scorer}.parquet",
-            scorer=DIAGNOSTIC_SCORERS,
-        ),
+        diagnostic_scores("{env}"),
     log:
         "logs/diagnostic_score/{env}.log",
     conda:

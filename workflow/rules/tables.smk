@@ -1,11 +1,172 @@
 # Stage: result tables (results/tables/*.csv).
 
 
+def table_files(name):
+    """The CSV and TeX of one result table."""
+    return {"csv": path("table_csv", table=name), "tex": path("table_tex", table=name)}
+
+
+def pool_entries(envs, models, scorer="official_l2"):
+    """The test-split score table of each env x model with the pool files it is audited on."""
+    return [
+        {
+            "env": env,
+            "model": model,
+            "scores": path("scores", env=env, split="test", model=model, scorer=scorer),
+            **{
+                k: path(k, env=env, split="test")
+                for k in ("costs", "anchors", "candidates")
+            },
+        }
+        for env in envs
+        for model in models
+    ]
+
+
+def audited_files(entries):
+    """A table's inputs: its entries' files plus the leakage audit of each model it reads."""
+    keys = ("scores", "costs", "anchors", "candidates")
+    return entry_files(entries, keys) + leakage_files(entries)
+
+
+def undertraining_entries(wildcards):
+    """The main predictor and every sweep predictor of Push-T and MetaWorld, on the test split."""
+    training = config["scales"][SCALE]["training"]
+    sweep = [(training["predictor_epochs"], "local")]
+    sweep += [(e, f"local_ep{e}") for e in training["undertraining_epochs"]]
+    return [
+        {**entry, "epochs": epochs}
+        for env in VARIANT_ENVS
+        for epochs, model in sweep
+        for entry in pool_entries([env], [model])
+    ]
+
+
+def undertraining_inputs(wildcards):
+    entries = undertraining_entries(wildcards)
+    return entry_files(entries, ("scores", "costs")) + leakage_files(entries)
+
+
+def official_audits_entries(wildcards):
+    """Push-T and MetaWorld test pools scored by the configured model with the official L2."""
+    return pool_entries(("pusht", "metaworld"), [MODEL])
+
+
+def maze_mirage_entries(wildcards):
+    """PointMaze and Wall test pools scored by the configured model with the official L2."""
+    return pool_entries(("pointmaze", "wall"), [MODEL])
+
+
+def encoder_swap_entries(wildcards):
+    """Push-T and MetaWorld test pools scored by every local backbone variant."""
+    return [
+        {**entry, "backbone": variant, "label": BACKBONES[variant]}
+        for variant in ENCODER_OBJECTIVES
+        for entry in pool_entries(VARIANT_ENVS, [backbone_model(variant)])
+    ]
+
+
+def audited(entries_of):
+    """Input function: the audited files of a table's entries."""
+    return lambda wildcards: audited_files(entries_of(wildcards))
+
+
+def comparison_tables(wildcards=None):
+    """Our tables that the paper comparison reads, by the name the paper data file uses."""
+    names = ["official_audits", "maze_mirage", "repair", "topology_stress"]
+    if MODEL == "local":
+        names.append("vjepa_encoder_swap")
+    return {name: path("table_csv", table=name) for name in names}
+
+
+def topology_entries(wildcards):
+    return [
+        {
+            "env": env,
+            "scorer": scorer,
+            "scores": path(
+                "scores", env=env, split="test", model="diagnostic", scorer=scorer
+            ),
+            "costs": path("costs", env=env, split="test"),
+            "anchors": path("anchors", env=env, split="test"),
+        }
+        for env in TOPOLOGY_ENVS
+        for scorer in DIAGNOSTIC_SCORERS
+    ]
+
+
+def topology_inputs(wildcards):
+    keys = ("scores", "costs", "anchors")
+    return entry_files(topology_entries(wildcards), keys) + [
+        leakage_file("diagnostic", env) for env in TOPOLOGY_ENVS
+    ]
+
+
+def repair_entries(wildcards):
+    """Per probe domain: test costs, the probe's score tables and predicted terminals, and the
+    raw latent scorer's table."""
+    return [
+        {
+            "env": env,
+            "costs": path("costs", env=env, split="test"),
+            "terminals": path("terminals", env=env),
+            "latent": path(
+                "scores", env=env, split="test", model=MODEL, scorer="official_l2"
+            ),
+            **{n: probe_scores(env, n) for n in PROBE_SCORERS},
+        }
+        for env in config["probe"]["envs"]
+    ]
+
+
+def repair_inputs(wildcards):
+    keys = ("costs", "terminals", "latent", *PROBE_SCORERS)
+    envs = config["probe"]["envs"]
+    return entry_files(repair_entries(wildcards), keys) + [
+        leakage_file(model, env) for env in envs for model in ("probe", MODEL)
+    ]
+
+
+def budget_entries(wildcards):
+    """Per budget domain: test costs and the cached test score table of each audited scorer."""
+    where = {name: "probe" for name in PROBE_SCORERS}
+    return [
+        {
+            "env": env,
+            "costs": path("costs", env=env, split="test"),
+            "scores": {
+                s: path(
+                    "scores", env=env, split="test", model=where.get(s, MODEL), scorer=s
+                )
+                for s in config["budget"]["scorers"]
+            },
+        }
+        for env in config["budget"]["envs"]
+    ]
+
+
+def budget_inputs(wildcards):
+    entries = budget_entries(wildcards)
+    files = {e["costs"] for e in entries} | {
+        p for e in entries for p in e["scores"].values()
+    }
+    leak = [
+        leakage_file("probe" if s in PROBE_SCORERS else MODEL, e["env"])
+        for e in entries
+        for s in e["scores"]
+    ]
+    return sorted(files) + sorted(set(leak))
+
+
+def budget_settings(wildcards):
+    return {**config["budget"], **config["audits"], "seed": config["seed"]}
+
+
 rule undertraining_table:
     input:
         undertraining_inputs,
     output:
-        "results/tables/undertraining.csv",
+        path("table_csv", table="undertraining"),
     log:
         "logs/undertraining_table/all.log",
     conda:
@@ -19,10 +180,9 @@ rule undertraining_table:
 
 rule official_audits:
     input:
-        official_audits_inputs,
+        audited(official_audits_entries),
     output:
-        csv="results/tables/official_audits.csv",
-        tex="results/tables/official_audits.tex",
+        **table_files("official_audits"),
     log:
         "logs/official_audits/all.log",
     conda:
@@ -37,10 +197,9 @@ rule official_audits:
 
 rule maze_mirage:
     input:
-        maze_mirage_inputs,
+        audited(maze_mirage_entries),
     output:
-        csv="results/tables/maze_mirage.csv",
-        tex="results/tables/maze_mirage.tex",
+        **table_files("maze_mirage"),
     log:
         "logs/maze_mirage/all.log",
     conda:
@@ -55,10 +214,9 @@ rule maze_mirage:
 
 rule vjepa_encoder_swap:
     input:
-        encoder_swap_inputs,
+        audited(encoder_swap_entries),
     output:
-        csv="results/tables/vjepa_encoder_swap.csv",
-        tex="results/tables/vjepa_encoder_swap.tex",
+        **table_files("vjepa_encoder_swap"),
     log:
         "logs/vjepa_encoder_swap/all.log",
     conda:
@@ -73,10 +231,9 @@ rule vjepa_encoder_swap:
 
 rule family_decomposition:
     input:
-        encoder_swap_inputs,
+        audited(encoder_swap_entries),
     output:
-        csv="results/tables/family_decomposition.csv",
-        tex="results/tables/family_decomposition.tex",
+        **table_files("family_decomposition"),
     log:
         "logs/family_decomposition/all.log",
     conda:
@@ -93,7 +250,7 @@ rule paper_comparison:
         unpack(comparison_tables),
         paper=PAPER_NUMBERS,
     output:
-        "results/tables/paper_comparison.csv",
+        path("table_csv", table="paper_comparison"),
     log:
         "logs/paper_comparison/all.log",
     conda:
@@ -109,8 +266,7 @@ rule repair_table:
     input:
         repair_inputs,
     output:
-        csv="results/tables/repair.csv",
-        tex="results/tables/repair.tex",
+        **table_files("repair"),
     log:
         "logs/repair_table/all.log",
     conda:
@@ -127,8 +283,7 @@ rule topology_stress:
     input:
         topology_inputs,
     output:
-        csv="results/tables/topology_stress.csv",
-        tex="results/tables/topology_stress.tex",
+        **table_files("topology_stress"),
     log:
         "logs/topology_stress/all.log",
     conda:
@@ -145,7 +300,7 @@ rule cem_budget:
     input:
         budget_inputs,
     output:
-        "results/tables/cem_budget.csv",
+        path("table_csv", table="cem_budget"),
     log:
         "logs/cem_budget/all.log",
     conda:

@@ -2,10 +2,10 @@
 
 from tqdm import tqdm
 
-from arcbench import tables
 from arcbench.envs.registry import env_factory
-from arcbench.execution import execute_pool
-from arcbench.provenance import job
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.pools.execution import execute_pool
 
 with job(snakemake) as j:
     anchors = tables.read("anchors", snakemake.input.anchors)

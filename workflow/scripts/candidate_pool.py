@@ -2,9 +2,9 @@
 
 from tqdm import tqdm
 
-from arcbench import locks
-from arcbench.candidates import PoolSpec, make_pool
-from arcbench.provenance import job
+from arcbench.infra.job import job
+from arcbench.pools import locks
+from arcbench.pools.candidates import PoolSpec, make_pool
 
 with job(snakemake) as j:
     spec = PoolSpec.from_params(snakemake.params.spec)

@@ -1,13 +1,11 @@
 """Collect one env's offline dataset and its normalisation statistics."""
 
-import json
-
 from tqdm import tqdm
 
-from arcbench.arrays import npz_bytes
-from arcbench.datasets import DatasetSpec, generate, normalisation_stats
 from arcbench.envs.registry import make_env
-from arcbench.provenance import job
+from arcbench.formats.arrays import npz_bytes
+from arcbench.infra.job import job
+from arcbench.pools.datasets import DatasetSpec, generate, normalisation_stats
 
 with job(snakemake) as j:
     spec = DatasetSpec(**snakemake.params.spec)
@@ -17,6 +15,4 @@ with job(snakemake) as j:
     env.close()
     stats = normalisation_stats(data, env.frameskip)
     j.write_bytes(snakemake.output.data, npz_bytes(data))
-    j.write_bytes(
-        snakemake.output.stats, (json.dumps(stats, indent=2, sort_keys=True) + "\n").encode()
-    )
+    j.write_json(snakemake.output.stats, stats)

@@ -1,8 +1,9 @@
 """Diagnostic terminal-distance scores of a pool (topology stress): they read the executed
 terminals by design, and every table they write says so (scorer class `diagnostic`)."""
 
-from arcbench import scorers, tables
-from arcbench.provenance import job
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.models import scorers
 
 with job(snakemake) as j:
     anchors = tables.read("anchors", snakemake.input.anchors)

@@ -2,8 +2,8 @@
 
 from tqdm import tqdm
 
-from arcbench.fetch import CheckpointEntry, fetch
-from arcbench.provenance import job
+from arcbench.infra.fetch import CheckpointEntry, fetch
+from arcbench.infra.job import job
 
 with job(snakemake) as j:
     settings = snakemake.params.entry

@@ -1,7 +1,7 @@
-"""A paper figure (PDF and PNG) from the result table it plots (arcbench.figures)."""
+"""A paper figure (PDF and PNG) from the result table it plots (arcbench.report.figures)."""
 
-from arcbench.figures import draw
-from arcbench.provenance import job
+from arcbench.infra.job import job
+from arcbench.report.figures import draw
 
 with job(snakemake) as j:
     pdf, png = draw(snakemake.wildcards.figure, snakemake.input[0])

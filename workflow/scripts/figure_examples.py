@@ -1,9 +1,10 @@
 """The encoder-swap visual examples: per env, a representative misranked anchor, the latent
-pick and the best candidate replayed in the simulator and rendered (arcbench.examples)."""
+pick and the best candidate replayed in the simulator and rendered (arcbench.report.examples)."""
 
-from arcbench import examples, tables
-from arcbench.figures import render
-from arcbench.provenance import job
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.report import examples
+from arcbench.report.figures import render
 
 with job(snakemake) as j:
     s = snakemake.params.settings

@@ -5,8 +5,9 @@ import json
 
 import pyarrow.parquet as pq
 
-from arcbench.leakage import Audited, LeakDetected, audit, describe
-from arcbench.provenance import Records, job
+from arcbench.audit.leakage import Audited, LeakDetected, audit, describe
+from arcbench.infra.job import job
+from arcbench.infra.records import Records
 
 with job(snakemake) as j:
     records = Records(j.store)
@@ -18,8 +19,7 @@ with job(snakemake) as j:
         audited.append(Audited(path, rec_sha, record, klass))
     scope = "/".join(v for k, v in snakemake.wildcards.items() if k in ("model", "env"))
     report = {"scope": scope or "all", **audit(audited)}
-    text = json.dumps(report, indent=2, sort_keys=True) + "\n"
-    print(text)
+    print(json.dumps(report, indent=2, sort_keys=True))
     if not report["ok"]:
         raise LeakDetected(f"{len(report['leaks'])} leak(s):\n" + describe(report["leaks"]))
-    j.write_bytes(snakemake.output[0], text.encode())
+    j.write_json(snakemake.output[0], report)

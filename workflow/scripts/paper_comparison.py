@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from arcbench.comparison import compare, read_paper
-from arcbench.provenance import job
-from arcbench.report import to_csv
+from arcbench.audit.comparison import compare, read_paper
+from arcbench.infra.job import job
+from arcbench.report.writers import to_csv
 
 with job(snakemake) as j:
     ours = {name: pd.read_csv(path) for name, path in snakemake.params.tables.items()}

@@ -4,9 +4,17 @@ baseline and the negative control (no test costs are read), registered against t
 import json
 from pathlib import Path
 
-from arcbench import locks, probe, scorers, tables
-from arcbench.probe_pipeline import alternatives_table, evaluation, load, terminals_table
-from arcbench.provenance import job
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.pools import locks
+from arcbench.probe import models as probe
+from arcbench.probe.pipeline import (
+    alternatives_table,
+    evaluation,
+    load,
+    score_tables,
+    terminals_table,
+)
 
 with job(snakemake) as j:
     chosen = json.loads(Path(snakemake.input.selection).read_text())
@@ -28,14 +36,7 @@ with job(snakemake) as j:
         chosen["seed"],
         snakemake.threads,
     )
-    source = {
-        "name": "probe",
-        "source": f"probe selection {chosen['selection_sha256'][:16]} (fitted on train)",
-        "predictor_sha256": chosen["selection_sha256"],
-        "encoder_sha256": "",
-    }
-    for name in ("probe", "hard_baseline", "context_alignment"):
-        table = scorers.score_table(test.candidates, out[name], scorers.get(name), source)
+    for name, table in score_tables(test.candidates, out, chosen["selection_sha256"]).items():
         j.write_bytes(snakemake.output[name], table)
     j.write_bytes(
         snakemake.output.alternatives, alternatives_table(test.candidates, out["alternatives"])

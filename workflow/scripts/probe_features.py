@@ -3,10 +3,11 @@ of one pool: the features of the latent-ridge hard baseline (deployable: no cost
 
 from tqdm import tqdm
 
-from arcbench import arrays, scorers, tables
 from arcbench.envs.registry import make_env
+from arcbench.formats import arrays, tables
+from arcbench.infra.job import job
+from arcbench.models import scorers
 from arcbench.models.world_model import load_world_model
-from arcbench.provenance import job
 from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:

@@ -1,11 +1,10 @@
 """Choose the probe and the hard baseline on `val` (fitted on `train`); the selection and its
 hash. Reads train and val only."""
 
-import json
-
-from arcbench import probe, tables
-from arcbench.probe_pipeline import load, selection
-from arcbench.provenance import job
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.probe import models as probe
+from arcbench.probe.pipeline import load, selection
 
 with job(snakemake) as j:
     p = snakemake.params.probe
@@ -24,5 +23,4 @@ with job(snakemake) as j:
         for row in rows:
             print(f"val {kind:<5} {row['id']:<40} regret {row['mean_top1_regret']:.4f}")
     print(f"selected: probe {probe.spec_id(result['probe'])}, hard {probe.spec_id(result['hard'])}")
-    text = json.dumps(result, indent=2, sort_keys=True) + "\n"
-    j.write_bytes(snakemake.output[0], text.encode())
+    j.write_json(snakemake.output[0], result)

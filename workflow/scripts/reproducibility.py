@@ -1,13 +1,12 @@
 """Re-score every stored table with the same checkpoint and settings; record the differences."""
 
-import json
-
 import numpy as np
 
-from arcbench import scorers, tables
 from arcbench.envs.registry import make_env
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.models import scorers
 from arcbench.models.world_model import load_world_model
-from arcbench.provenance import job
 from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
@@ -31,9 +30,7 @@ with job(snakemake) as j:
         report.append({"scores": entry["scores"], "max_abs_diff": diff, "identical": diff == 0.0})
         print(f"{entry['scores']}: max abs difference {diff}")
     summary = {"tables": report, "all_identical": all(r["identical"] for r in report)}
-    j.write_bytes(
-        snakemake.output[0], (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode()
-    )
+    j.write_json(snakemake.output[0], summary)
     if not summary["all_identical"]:
         raise SystemExit(
             "re-scoring did not reproduce the stored score tables; see the report above"

@@ -3,12 +3,13 @@ score table per objective."""
 
 from tqdm import tqdm
 
-from arcbench import scorers, tables
 from arcbench.envs.registry import make_env
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.infra.store import sha256_file
+from arcbench.models import scorers
 from arcbench.models.world_model import load_world_model
-from arcbench.provenance import job
 from arcbench.runtime import configure_torch
-from arcbench.store import sha256_file
 
 with job(snakemake) as j:
     settings = snakemake.params.settings

@@ -5,9 +5,9 @@ adopted)."""
 import json
 from pathlib import Path
 
-from arcbench import tables
-from arcbench.provenance import job
-from arcbench.repair import selection_audit
+from arcbench.formats import tables
+from arcbench.infra.job import job
+from arcbench.probe.repair import selection_audit
 
 with job(snakemake) as j:
     report = []
@@ -20,5 +20,4 @@ with job(snakemake) as j:
                 tables.read("costs", entry["costs"]),
             )
         )
-    text = json.dumps(report, indent=2, sort_keys=True) + "\n"
-    j.write_bytes(snakemake.output[0], text.encode())
+    j.write_json(snakemake.output[0], report)

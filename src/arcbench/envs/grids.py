@@ -12,9 +12,9 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from arcbench import families
+from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env
-from arcbench.envs.layouts import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
+from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
 
 MOVES = np.array(
     [[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=float

@@ -23,7 +23,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco
 import numpy as np
 
-from arcbench import families
+from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env
 
 TASK = "reach-wall-v3"

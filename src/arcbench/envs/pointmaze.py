@@ -20,9 +20,9 @@ import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
-from arcbench import families
+from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env
-from arcbench.envs.layouts import U_MAZE, bfs_distances, parse_layout
+from arcbench.envs.mazes import U_MAZE, bfs_distances, parse_layout
 
 SUBSTEPS = 5
 VEL_CLIP = 5.0

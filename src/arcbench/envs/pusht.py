@@ -20,7 +20,7 @@ from functools import cache
 import numpy as np
 import pymunk
 
-from arcbench import families
+from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env, wrap_angle
 
 WORLD = 512.0

@@ -13,7 +13,7 @@ from types import ModuleType
 from typing import Any
 
 from arcbench.envs.base import Env
-from arcbench.errors import ConfigError
+from arcbench.infra.errors import ConfigError
 
 ENV_MODULES = {
     "pointmaze": "arcbench.envs.pointmaze",

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats as sstats
 
-from arcbench import families
+from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env, resize_bilinear
 
 IMG = 65

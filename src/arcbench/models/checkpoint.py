@@ -18,7 +18,7 @@ from typing import Any
 import torch
 from torch import nn
 
-from arcbench.errors import ArcbenchError
+from arcbench.infra.errors import ArcbenchError
 
 
 class CheckpointError(ArcbenchError):

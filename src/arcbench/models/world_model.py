@@ -17,9 +17,10 @@ import numpy as np
 import torch
 from torch import nn
 
-from arcbench.errors import ConfigError
+from arcbench.infra.errors import ConfigError
 from arcbench.models.checkpoint import CheckpointError, load_file, load_into, released_parts
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig, normalise_images
+from arcbench.models.normalisation import Normalisation
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
 from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
 from arcbench.models.rollout import unroll
@@ -40,9 +41,7 @@ class WorldModel:
     def __post_init__(self) -> None:
         for module in (self.encoder, self.predictor, self.proprio_encoder):
             module.to(self.device).eval().requires_grad_(False)
-        as_t = lambda key: torch.tensor(self.stats[key], dtype=torch.float32, device=self.device)  # noqa: E731
-        self._act_mean, self._act_std = as_t("action_mean"), as_t("action_std")
-        self._prop_mean, self._prop_std = as_t("proprio_mean"), as_t("proprio_std")
+        self._norm = Normalisation.from_stats(self.stats, self.frameskip)
 
     @property
     def tokens(self) -> int:
@@ -61,21 +60,14 @@ class WorldModel:
     @torch.inference_mode()
     def proprio_features(self, proprio: np.ndarray) -> torch.Tensor:
         """Raw proprio [B, p] -> normalised -> per-patch features [B, N, P]."""
-        x = (
-            torch.as_tensor(proprio, dtype=torch.float32, device=self.device) - self._prop_mean
-        ) / self._prop_std
+        x = torch.from_numpy(self._norm.proprio(proprio, np.float32)).to(self.device)
         return self.proprio_encoder(x[:, None], self.tokens)[:, 0]
 
     def model_actions(self, actions: np.ndarray) -> torch.Tensor:
         """Env-unit actions [C, T, a] -> normalised model actions [T / frameskip, C, frameskip * a]
         ("(f d)": the frameskip env actions of a chunk concatenated, f outer)."""
-        c, t, a = actions.shape
-        chunks = (
-            torch.from_numpy(np.array(actions, dtype=np.float32))
-            .to(self.device)
-            .reshape(c, t // self.frameskip, self.frameskip * a)
-        )
-        return ((chunks - self._act_mean) / self._act_std).transpose(0, 1)
+        chunks = self._norm.actions(actions, np.float32)
+        return torch.from_numpy(chunks).to(self.device).transpose(0, 1)
 
     @torch.inference_mode()
     def final_latents(

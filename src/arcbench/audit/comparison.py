@@ -1,0 +1,63 @@
+"""The paper's numbers next to ours, cell by cell.
+
+The paper's cells are transcribed once into `workflow/data/paper_numbers.csv` (table, where in
+the paper, env, row key, metric, value, which model the paper used). Each is matched to our
+table of the same name by env and, where the paper has several rows per env, by the row key
+(the `backbone` column of ours, or `scorer`, `method`). Nothing is matched by position.
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from arcbench.infra.errors import ArcbenchError
+
+PAPER_COLUMNS = ("table", "paper_source", "env", "row", "metric", "paper_value", "paper_model")
+ROW_KEYS = ("backbone", "scorer", "method")
+
+
+def read_paper(path: str) -> pd.DataFrame:
+    """The transcribed paper cells; a missing column is an error naming the file."""
+    frame = pd.read_csv(path, dtype=str, keep_default_na=False)
+    missing = [c for c in PAPER_COLUMNS if c not in frame.columns]
+    if missing:
+        raise ArcbenchError(f"{path}: missing column(s) {missing}; expected {list(PAPER_COLUMNS)}")
+    return frame
+
+
+def _ours(table: pd.DataFrame, env: str, row: str) -> pd.DataFrame:
+    match = table[table["env"] == env]
+    if row:
+        key = next((k for k in ROW_KEYS if k in table.columns), None)
+        if key is None:
+            return match.iloc[0:0]
+        match = match[match[key].astype(str) == row]
+    return match
+
+
+def compare(paper: pd.DataFrame, ours: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """One row per paper cell: the paper's value and model, ours and our model (empty where our
+    run has no such cell, e.g. an env not built at this scale)."""
+    rows = []
+    for cell in paper.itertuples(index=False):
+        table = ours.get(cell.table)
+        if table is None:
+            raise ArcbenchError(
+                f"paper cell of table '{cell.table}' has no table of ours; have {sorted(ours)}"
+            )
+        match = _ours(table, cell.env, cell.row)
+        value = match.iloc[0][cell.metric] if len(match) and cell.metric in match.columns else None
+        rows.append(
+            {
+                "table": cell.table,
+                "paper_source": cell.paper_source,
+                "env": cell.env,
+                "row": cell.row,
+                "metric": cell.metric,
+                "paper": cell.paper_value,
+                "ours": "" if value is None or pd.isna(value) else value,
+                "paper_model": cell.paper_model,
+                "our_model": match.iloc[0]["model"] if len(match) and "model" in match else "",
+            }
+        )
+    return pd.DataFrame(rows)

@@ -1,0 +1,1 @@
+"""Artifact formats: the declared parquet schemas and deterministic `.npz` bytes."""

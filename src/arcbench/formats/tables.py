@@ -1,0 +1,142 @@
+"""Parquet schemas of the workflow's tables, declared once, and deterministic read/write.
+
+Every table is long format, written with sorted rows, a fixed schema and no timestamps, so the
+same content always gives the same bytes (and the same SHA-256). Reading checks the schema and
+names the file, the column and the expected vs actual type on a mismatch.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from arcbench.infra.errors import ArcbenchError
+
+F64_LIST = pa.list_(pa.float64())
+
+ANCHORS = pa.schema(
+    [
+        ("env", pa.string()),
+        ("split", pa.string()),
+        ("seed", pa.int64()),
+        ("anchor_id", pa.int64()),
+        ("start", F64_LIST),
+        ("goal", F64_LIST),
+    ]
+)
+CANDIDATES = pa.schema(
+    [
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("family", pa.string()),
+        ("actions", F64_LIST),  # [horizon * action_dim] env-unit actions, row-major (t, a)
+    ]
+)
+COSTS = pa.schema(
+    [
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("terminal", F64_LIST),
+        ("true_cost", pa.float64()),
+        ("success", pa.bool_()),
+        ("useful", pa.bool_()),  # per anchor: max - min true cost over its candidates > tau
+    ]
+)
+SCORES = pa.schema(
+    [
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("score", pa.float64()),  # lower = preferred
+    ]
+)
+ALTERNATIVES = pa.schema(  # test scores of every probe-grid alternative, for the selection audit
+    [
+        ("spec", pa.string()),
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("score", pa.float64()),
+    ]
+)
+TERMINALS = pa.schema(  # the probe's predicted terminal position of every candidate
+    [
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("x", pa.float64()),
+        ("y", pa.float64()),
+    ]
+)
+SORT_KEYS = {
+    "alternatives": ["spec", "anchor_id", "cand_id"],
+    "terminals": ["anchor_id", "cand_id"],
+    "scores": ["anchor_id", "cand_id"],
+    "anchors": ["anchor_id"],
+    "candidates": ["anchor_id", "cand_id"],
+    "costs": ["anchor_id", "cand_id"],
+}
+SCHEMAS = {
+    "anchors": ANCHORS,
+    "candidates": CANDIDATES,
+    "costs": COSTS,
+    "scores": SCORES,
+    "alternatives": ALTERNATIVES,
+    "terminals": TERMINALS,
+}
+
+
+class SchemaMismatch(ArcbenchError):
+    """A table file whose columns or types differ from the declared schema."""
+
+
+def to_bytes(
+    kind: str, columns: dict[str, Sequence | np.ndarray], metadata: dict[str, str] | None = None
+) -> bytes:
+    """Serialise one table of a declared kind to deterministic parquet bytes."""
+    schema = SCHEMAS[kind]
+    arrays = []
+    for field in schema:
+        values = columns[field.name]
+        if pa.types.is_list(field.type):
+            values = [np.asarray(v, dtype=np.float64).ravel().tolist() for v in values]
+        arrays.append(pa.array(values, type=field.type))
+    table = pa.Table.from_arrays(arrays, schema=schema)
+    table = table.sort_by([(k, "ascending") for k in SORT_KEYS[kind]])
+    if metadata:
+        table = table.replace_schema_metadata({k: str(v) for k, v in sorted(metadata.items())})
+    sink = io.BytesIO()
+    pq.write_table(table, sink, compression="zstd", write_statistics=False, store_schema=True)
+    return sink.getvalue()
+
+
+def read(kind: str, path: str | Path) -> pa.Table:
+    """Read a table and check it against its declared schema."""
+    table = pq.read_table(path)
+    schema = SCHEMAS[kind]
+    for field in schema:
+        if field.name not in table.column_names:
+            raise SchemaMismatch(
+                f"{path}: {kind} table has no column '{field.name}' (expected {field.type}); columns: {table.column_names}"
+            )
+        actual = table.schema.field(field.name).type
+        if actual != field.type:
+            raise SchemaMismatch(
+                f"{path}: column '{field.name}' has type {actual}, expected {field.type}"
+            )
+    return table
+
+
+def anchor_rows(anchors: pa.Table, table: pa.Table) -> np.ndarray:
+    """For each row of `table` (candidates, costs, scores), the row of its anchor in `anchors`."""
+    row_of = {int(a): i for i, a in enumerate(anchors.column("anchor_id").to_numpy())}
+    return np.array([row_of[int(a)] for a in table.column("anchor_id").to_numpy()], dtype=np.int64)
+
+
+def list_column(table: pa.Table, name: str) -> np.ndarray:
+    """A list<float64> column of equal-length rows as a 2-D array [rows, length]."""
+    col = table.column(name).combine_chunks()
+    flat = col.flatten().to_numpy()
+    return flat.reshape(len(col), -1) if len(col) else flat.reshape(0, 0)

@@ -1,0 +1,88 @@
+"""Configuration validation with messages that name the key, what was expected and what was found.
+
+Snakemake's own `validate` reports the first jsonschema error in jsonschema's words; a researcher
+who mistyped a key wants every problem at once, each as `key: expected ..., got ...`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from arcbench.infra.errors import ConfigError
+
+
+def load_yaml(path: str | Path) -> Any:
+    with open(path) as handle:
+        return yaml.safe_load(handle)
+
+
+def deep_merge(base: dict[str, Any], overlay: dict[str, Any]) -> dict[str, Any]:
+    """`overlay` merged into a copy of `base`, recursively (as Snakemake merges --configfile)."""
+    merged = dict(base)
+    for key, value in overlay.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = deep_merge(merged[key], value)
+        else:
+            merged[key] = value
+    return merged
+
+
+def load_config(paths: list[str | Path], schema_path: str | Path) -> dict[str, Any]:
+    """config.yaml with overlays merged in order, validated."""
+    config: dict[str, Any] = {}
+    for path in paths:
+        config = deep_merge(config, load_yaml(path) or {})
+    validate(config, schema_path, source=" + ".join(str(p) for p in paths))
+    return config
+
+
+def validate(config: dict[str, Any], schema_path: str | Path, source: str = "config") -> None:
+    """Raise `ConfigError` listing every violation of the schema, or return None."""
+    schema = load_yaml(schema_path)
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(
+        validator.iter_errors(config), key=lambda e: (list(map(str, e.absolute_path)), e.validator)
+    )
+    if errors:
+        lines = [f"{source}: {len(errors)} invalid setting(s) (schema {schema_path}):"]
+        lines += [f"  - {describe(err)}" for err in errors]
+        raise ConfigError("\n".join(lines))
+
+
+def describe(err: jsonschema.ValidationError) -> str:
+    """One violation as `key 'a.b': expected ..., got ...`."""
+    key = ".".join(str(p) for p in err.absolute_path) or "<top level>"
+    got = repr(err.instance)
+    vv = err.validator_value
+    match err.validator:
+        case "additionalProperties":
+            allowed = sorted(err.schema.get("properties", {}))
+            unknown = sorted(set(err.instance) - set(allowed))
+            return f"key '{key}': unknown key(s) {unknown}; expected one of {allowed}"
+        case "required":
+            missing = [k for k in vv if k not in err.instance]
+            return f"key '{key}': missing required key(s) {missing}"
+        case "type":
+            return f"key '{key}': expected type {vv}, got {got}"
+        case "enum":
+            return f"key '{key}': expected one of {vv}, got {got}"
+        case "minimum" | "exclusiveMinimum" | "maximum" | "exclusiveMaximum":
+            op = {
+                "minimum": ">=",
+                "exclusiveMinimum": ">",
+                "maximum": "<=",
+                "exclusiveMaximum": "<",
+            }[err.validator]
+            return f"key '{key}': expected a number {op} {vv}, got {got}"
+        case "pattern":
+            return f"key '{key}': expected a string matching {vv!r}, got {got}"
+        case "oneOf" | "anyOf":
+            if err.context:  # say why the closest alternative failed (e.g. a bad sha256 pattern)
+                return describe(jsonschema.exceptions.best_match(err.context))
+            return f"key '{key}': expected one of {[s.get('type', s) for s in vv]}, got {got}"
+        case _:
+            return f"key '{key}': {err.message}"

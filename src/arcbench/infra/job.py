@@ -1,0 +1,173 @@
+"""One job of the workflow: atomic outputs, put into the store, and the run record that says
+how they were made; `with job(snakemake)` is the whole contract a rule's script signs.
+
+The job also captures the log (`arcbench.infra.logcapture`) and, for rules with the param
+`trace: True`, runs under strace (`arcbench.infra.tracing`), keeping the files it opened.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import platform
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, BinaryIO
+
+from arcbench.infra import tracing
+from arcbench.infra.atomicio import atomic_writer
+from arcbench.infra.environment import git_state, lock_hash, now, package_versions
+from arcbench.infra.errors import ArcbenchError
+from arcbench.infra.logcapture import capture_log
+from arcbench.infra.records import RECORD_SCHEMA, Records
+from arcbench.infra.store import Store, resolve_root, sha256_file
+
+
+@dataclass
+class Job:
+    """A job in progress: writes its outputs atomically, into `results/` and the store at once.
+
+    Construct it directly in tests; `from_snakemake` builds it inside a rule's script.
+    """
+
+    rule: str
+    wildcards: dict[str, str]
+    inputs: list[str]
+    outputs: list[str]
+    params: dict[str, Any]
+    threads: int
+    store: Store
+    log: str | None = None
+    sources: list[dict[str, Any]] = field(default_factory=list)
+    extra: dict[str, Any] = field(default_factory=dict)
+    _written: dict[str, str] = field(default_factory=dict)
+    _start: str = field(default_factory=now)
+
+    @classmethod
+    def from_snakemake(cls, smk: Any) -> Job:
+        """Read rule, wildcards, files, params and threads off Snakemake's `snakemake` object."""
+        params = {name: value for name, value in smk.params.items()}
+        return cls(
+            rule=smk.rule,
+            wildcards={k: str(v) for k, v in smk.wildcards.items()},
+            inputs=[str(p) for p in smk.input],
+            outputs=[str(p) for p in smk.output],
+            params=params,
+            threads=int(smk.threads),
+            store=Store(resolve_root(smk.config.get("store"))),
+            log=str(smk.log[0]) if len(smk.log) else None,
+        )
+
+    # writing outputs
+    @contextlib.contextmanager
+    def writer(self, path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
+        """An atomic binary writer for one declared output; the bytes also go into the store."""
+        key = self._declared(path)
+        with atomic_writer(key) as handle:
+            yield handle
+        self._written[key] = self.store.put_file(key)
+
+    def write_bytes(self, path: str | os.PathLike[str], data: bytes) -> str:
+        with self.writer(path) as handle:
+            handle.write(data)
+        return self._written[str(path)]
+
+    def write_json(self, path: str | os.PathLike[str], obj: Any) -> str:
+        """One declared output as JSON: sorted keys, two-space indent, a final newline, so the
+        same object always gives the same bytes. Only layout, never a number, is chosen here:
+        floats are written as Python's shortest round-trip repr."""
+        return self.write_bytes(path, (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode())
+
+    def adopt(self, path: str | os.PathLike[str], sha: str) -> None:
+        """Register an output that was already put into the store (e.g. a verified download)."""
+        key = self._declared(path)
+        self.store.materialize(sha, key)
+        self._written[key] = sha
+
+    def _declared(self, path: str | os.PathLike[str]) -> str:
+        key = str(path)
+        if key not in self.outputs:
+            raise ArcbenchError(
+                f"rule {self.rule}: {key} is not a declared output ({', '.join(self.outputs)})"
+            )
+        return key
+
+    # finishing
+    def opened(self, trace: Path) -> list[dict[str, Any]]:
+        """The workflow artifacts the job body opened, from its OS-level trace (see tracing)."""
+        tracing.mark_end()
+        paths = tracing.read_opens(trace)
+        own = set(self.outputs) | set(self._written.values())
+        return tracing.resolve(paths, Path.cwd(), self.store, Records(self.store).producers, own)
+
+    def finish(self) -> dict[str, Any]:
+        """Hash inputs and outputs, then save the record; every declared output must exist."""
+        for out in self.outputs:
+            if out not in self._written:
+                if not Path(out).is_file():
+                    raise ArcbenchError(f"rule {self.rule}: declared output {out} was not written")
+                self._written[out] = self.store.put_file(out)
+        record = {
+            "schema": RECORD_SCHEMA,
+            "rule": self.rule,
+            "wildcards": self.wildcards,
+            "params": self.params,
+            "code": self.params.get("code"),
+            "inputs": [_file_entry(p) for p in self.inputs],
+            "outputs": [_file_entry(p, self._written[p]) for p in self.outputs],
+            "sources": self.sources,
+            "git": git_state(),
+            "python": sys.version.split()[0],
+            "packages": package_versions(),
+            "environment_lock_sha256": lock_hash(),
+            "platform": platform.platform(),
+            "threads": self.threads,
+            "log": self.log,
+            "start": self._start,
+            "end": now(),
+            **self.extra,
+        }
+        Records(self.store).save(record)
+        return record
+
+
+def _file_entry(path: str, sha: str | None = None) -> dict[str, Any]:
+    return {"path": path, "sha256": sha or sha256_file(path), "size": os.path.getsize(path)}
+
+
+@contextlib.contextmanager
+def job(smk: Any) -> Iterator[Job]:
+    """Run a rule's body as a recorded job; its log gets stdout, stderr and tqdm bars.
+
+    A rule with the param `trace: True` runs under strace, and its record lists every workflow
+    artifact the body opened (`opened`), for the leakage audit.
+
+    On error the declared outputs are removed, so nothing half-made stays in `results/`; objects
+    already put are complete by construction and become garbage for `arcbench store gc`.
+    """
+    from arcbench.runtime import configure_threads
+
+    current = Job.from_snakemake(smk)
+    if current.params.get("trace"):
+        tracing.ensure_traced()  # re-executes this process under strace; returns once traced
+    configure_threads(current.threads)
+    trace = tracing.active()
+    with capture_log(current.log), current.store.shared():
+        if trace is not None and current.threads > 1:
+            print(
+                f"note: traced job on {current.threads} threads; see arcbench.infra.tracing (cost)"
+            )
+        try:
+            yield current
+            if trace is not None:
+                current.extra["opened"] = current.opened(trace)
+                trace.unlink()
+            current.finish()
+        except BaseException:
+            for out in current.outputs:
+                with contextlib.suppress(FileNotFoundError):
+                    os.unlink(out)
+            raise

@@ -1,0 +1,100 @@
+"""The results layout: every path template of the workflow, and the role of each artifact.
+
+One table, three users: the rules name their outputs and build their inputs from `PATHS`
+(`workflow/rules/*.smk`), the leakage audit reads an opened file's role off its path
+(`role_of`), and the CLI finds a stored pool through `path`. A path that matches no template
+has the role `other`; a test checks that every file a build writes has a known one.
+
+Roles are what the leakage audit reasons about: `costs` (true costs and executed terminals),
+`anchors`, `candidates`, `scores`, `model`, `dataset`, `checkpoint`, `probe`, `audit`, `table`,
+`figure`.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from types import SimpleNamespace
+
+RESULTS = "results"
+
+# name -> (role, template). Wildcards in braces; a literal `test` is the locked split.
+TEMPLATES: dict[str, tuple[str, str]] = {
+    "checkpoint": ("checkpoint", "resources/checkpoints/{name}.pth"),
+    "dataset": ("dataset", "results/datasets/{env}/data.npz"),
+    "dataset_stats": ("dataset", "results/datasets/{env}/stats.json"),
+    "anchors": ("anchors", "results/candidates/{env}/{split}/anchors.parquet"),
+    "candidates": ("candidates", "results/candidates/{env}/{split}/candidates.parquet"),
+    "costs": ("costs", "results/candidates/{env}/{split}/costs.parquet"),
+    "encoder": ("model", "results/models/{env}/{variant}/encoder.pth"),
+    "predictor": ("model", "results/models/{env}/{variant}/predictor.pth"),
+    "predictor_epochs": ("model", "results/models/{env}/{variant}/predictor_ep{epochs}.pth"),
+    "scores": ("scores", "results/scores/{env}/{split}/{model}/{scorer}.parquet"),
+    "latent_features": ("probe", "results/probe/{env}/{split}/latent_features.npz"),
+    "selection": ("probe", "results/probe/{env}/selection.json"),
+    "alternatives": ("probe", "results/probe/{env}/test/alternatives.parquet"),
+    "terminals": ("probe", "results/probe/{env}/test/predicted_terminals.parquet"),
+    "reproducibility": ("audit", "results/audits/reproducibility.json"),
+    "leakage": ("audit", "results/audits/leakage/{model}/{env}.json"),
+    "leakage_all": ("audit", "results/audits/leakage.json"),
+    "selection_audit": ("audit", "results/audits/selection.json"),
+    "reruns": ("audit", "results/audits/reruns.json"),
+    "table_csv": ("table", "results/tables/{table}.csv"),
+    "table_tex": ("table", "results/tables/{table}.tex"),
+    "figure_pdf": ("figure", "results/figures/{figure}.pdf"),
+    "figure_png": ("figure", "results/figures/{figure}.png"),
+}
+
+# For the rules: `PATHS.anchors` is the template string Snakemake matches wildcards against.
+PATHS = SimpleNamespace(**{name: template for name, (_, template) in TEMPLATES.items()})
+_WILDCARD = re.compile(r"\{(\w+)\}")
+
+
+def path(name: str, results: str | Path = RESULTS, **wildcards: object) -> str:
+    """The path of artifact `name` with its wildcards filled in, under another results folder
+    if `results` is given (the CLI's `--results`); a missing wildcard is an error naming it."""
+    template = TEMPLATES[name][1]
+    missing = set(_WILDCARD.findall(template)) - set(wildcards)
+    if missing:
+        raise KeyError(f"layout path '{name}' ({template}) needs {', '.join(sorted(missing))}")
+    filled = template.format(**wildcards)
+    if str(results) != RESULTS and filled.startswith(RESULTS + "/"):
+        filled = str(Path(results) / filled.removeprefix(RESULTS + "/"))
+    return filled
+
+
+def _pattern(template: str) -> re.Pattern[str]:
+    """A regex that matches the template's paths, anywhere after a `/` or at the start."""
+    parts = _WILDCARD.split(template)
+    body = "".join(
+        re.escape(part) if i % 2 == 0 else f"(?P<{part}>[^/]+)" for i, part in enumerate(parts)
+    )
+    return re.compile(rf"(?:^|/){body}$")
+
+
+_PATTERNS = tuple((name, role, _pattern(t)) for name, (role, t) in TEMPLATES.items())
+
+
+@dataclass(frozen=True)
+class Role:
+    """The kind of an artifact and, where the path says, its env and split."""
+
+    kind: str
+    env: str | None = None
+    split: str | None = None
+    artifact: str | None = None  # the template name, None for `other`
+
+    def as_dict(self) -> dict[str, str | None]:
+        return {"role": self.kind, "env": self.env, "split": self.split}
+
+
+def role_of(file: str) -> Role:
+    """The role of a workflow path (`other` for anything outside the layout)."""
+    for name, kind, pattern in _PATTERNS:
+        match = pattern.search(file)
+        if match:
+            groups = match.groupdict()
+            split = groups.get("split") or ("test" if "/test/" in TEMPLATES[name][1] else None)
+            return Role(kind, groups.get("env"), split, name)
+    return Role("other")

@@ -1,0 +1,58 @@
+"""What a released JEPA-WM checkpoint expects of its env: dims, and `DATA_STATS` in model units.
+
+The released predictors were trained on `frameskip` env actions concatenated into one model
+action, so their action dim is `frameskip * action_dim` and the released per-env-action
+statistics are tiled `frameskip` times. The dims are those of the official envs; this project's
+simulators must agree with them (a unit test checks every `Env` class against this table), or a
+released checkpoint would be fed the wrong shapes.
+
+Pure Python on config values (no torch), because the workflow calls it while building the DAG.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+FRAMESKIP = 5
+# env -> (env action dim, proprio dim) of the official JEPA-WM envs
+OFFICIAL_DIMS: dict[str, tuple[int, int]] = {
+    "pusht": (2, 4),
+    "metaworld": (4, 4),
+    "pointmaze": (2, 4),
+    "wall": (2, 2),
+}
+
+
+def _tiled(values: list[float] | None) -> list[float] | None:
+    """Per-env-action statistics repeated for each of the `FRAMESKIP` actions of a chunk."""
+    return None if values is None else list(values) * FRAMESKIP
+
+
+def official_arch(official: dict[str, Any], env: str) -> dict[str, Any]:
+    """Encoder and predictor architecture of the released model of `env` (config `official:`)."""
+    action_dim, proprio_dim = OFFICIAL_DIMS[env]
+    encoder = {k: v for k, v in official["encoder"].items() if k != "checkpoint"}
+    grid = official["image_size"] // encoder["patch_size"]
+    return {
+        "encoder": encoder,
+        "predictor": {
+            **official["predictor"],
+            "enc_dim": encoder["embed_dim"],
+            "action_dim": FRAMESKIP * action_dim,
+            "proprio_dim": proprio_dim,
+            "grid": [grid, grid],
+        },
+        "image_size": official["image_size"],
+    }
+
+
+def official_data_stats(official: dict[str, Any], env: str) -> dict[str, Any]:
+    """The released normalisation statistics of `env`, in model-action units."""
+    stats = official["envs"][env]["data_stats"]
+    return {
+        "action_mean": _tiled(stats["action_mean"]),
+        "action_std": _tiled(stats["action_std"]),
+        "proprio_mean": stats["proprio_mean"],
+        "proprio_std": stats["proprio_std"],
+        "frameskip": FRAMESKIP,
+    }

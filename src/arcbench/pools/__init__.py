@@ -1,0 +1,1 @@
+"""Candidate pools: offline datasets, anchors and candidates, true costs by execution, locks."""

@@ -1,0 +1,1 @@
+"""The localizability probe: probe models, validation-only selection, the locked evaluation."""

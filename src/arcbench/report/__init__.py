@@ -1,0 +1,1 @@
+"""Reports: CSV and LaTeX table writers, table rows, the paper figures and their examples."""

@@ -1,0 +1,42 @@
+"""Declared schemas: deterministic bytes regardless of row order, and checked reads."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from arcbench.formats import tables
+
+
+def _cands(order: list[int]) -> bytes:
+    return tables.to_bytes(
+        "candidates",
+        {
+            "anchor_id": [0 for _ in order],
+            "cand_id": order,
+            "family": [f"f{i}" for i in order],
+            "actions": [[float(i)] for i in order],
+        },
+    )
+
+
+def test_rows_are_sorted_so_bytes_do_not_depend_on_input_order() -> None:
+    assert _cands([0, 1, 2]) == _cands([2, 0, 1])
+
+
+def test_read_names_the_file_and_column(tmp_path: Path) -> None:
+    path = tmp_path / "bad.parquet"
+    pq.write_table(pa.table({"anchor_id": [0], "cand_id": ["x"]}), path)
+    with pytest.raises(
+        tables.SchemaMismatch,
+        match=r"bad.parquet: column 'cand_id' has type string, expected int64",
+    ):
+        tables.read("candidates", path)
+    pq.write_table(pa.table({"anchor_id": [0]}), path)
+    with pytest.raises(
+        tables.SchemaMismatch, match=r"bad.parquet: candidates table has no column 'cand_id'"
+    ):
+        tables.read("candidates", path)

@@ -1,0 +1,56 @@
+"""Config validation: every violation is reported with its key, expectation and actual value."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+
+from arcbench.infra.config import load_yaml, validate
+from arcbench.infra.errors import ConfigError
+
+REPO = Path(__file__).resolve().parents[2]
+SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
+
+
+@pytest.fixture
+def config() -> dict:
+    return copy.deepcopy(load_yaml(REPO / "config.yaml"))
+
+
+def _errors(config: dict) -> str:
+    with pytest.raises(ConfigError) as info:
+        validate(config, SCHEMA)
+    return str(info.value)
+
+
+def test_shipped_config_is_valid(config: dict) -> None:
+    validate(config, SCHEMA)
+
+
+def test_unknown_key_is_named_with_the_allowed_ones(config: dict) -> None:
+    config["threds"] = {"fetch": 1}
+    message = _errors(config)
+    assert "unknown key(s) ['threds']" in message and "'threads'" in message
+
+
+def test_wrong_type_and_bad_value_are_all_reported(config: dict) -> None:
+    config["seed"] = "zero"
+    config["scale"] = "huge"
+    config["threads"]["fetch"] = 0
+    message = _errors(config)
+    assert "3 invalid setting(s)" in message
+    assert "key 'seed': expected type integer, got 'zero'" in message
+    assert "key 'scale': expected one of ['smoke', 'default', 'paper'], got 'huge'" in message
+    assert "key 'threads.fetch': expected a number >= 1, got 0" in message
+
+
+def test_bad_checkpoint_entry(config: dict) -> None:
+    config["checkpoints"]["jepa_wm_wall"]["sha256"] = "not-a-hash"
+    config["checkpoints"]["jepa_wm_pusht"]["url"] = "ftp://x"
+    del config["checkpoints"]["dinov2_vits14"]["sha256"]
+    message = _errors(config)
+    assert "key 'checkpoints.jepa_wm_wall.sha256': expected a string matching" in message
+    assert "key 'checkpoints.jepa_wm_pusht.url'" in message
+    assert "key 'checkpoints.dinov2_vits14': missing required key(s) ['sha256']" in message

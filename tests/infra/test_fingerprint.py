@@ -1,0 +1,88 @@
+"""Code fingerprints follow imports transitively and ignore infrastructure modules."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from arcbench.infra import fingerprint as fp
+
+
+@pytest.fixture
+def fake_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A throw-away `arcbench` package: the fingerprint code reads sources, never imports them."""
+    pkg = tmp_path / "arcbench"
+    (pkg / "envs").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "envs" / "__init__.py").write_text("")
+    (pkg / "envs" / "wall.py").write_text("from . import base\nfrom ..metrics import regret\n")
+    (pkg / "envs" / "base.py").write_text("import numpy\n")
+    (pkg / "metrics.py").write_text("def regret():\n    from arcbench import stats\n")
+    (pkg / "stats.py").write_text("")
+    (pkg / "store.py").write_text("")
+    (pkg / "unused.py").write_text("")
+    monkeypatch.setattr(fp, "PACKAGE_DIR", pkg)
+    fp.code_fingerprint.cache_clear()
+    yield pkg
+    fp.code_fingerprint.cache_clear()
+
+
+def _script(tmp_path: Path, body: str) -> str:
+    path = tmp_path / "script.py"
+    path.write_text(body)
+    return str(path)
+
+
+def test_closure_follows_absolute_relative_and_nested_imports(
+    tmp_path: Path, fake_package: Path
+) -> None:
+    script = _script(tmp_path, "from arcbench.envs import wall\nimport arcbench.infra.store\n")
+    assert fp.imported_closure(script) == [
+        "arcbench",
+        "arcbench.envs",
+        "arcbench.envs.base",
+        "arcbench.envs.wall",
+        "arcbench.audit.metrics",
+        "arcbench.audit.stats",
+        "arcbench.infra.store",
+    ]
+
+
+def test_fingerprint_changes_with_imported_code_only(tmp_path: Path, fake_package: Path) -> None:
+    script = _script(tmp_path, "from arcbench.envs import wall\nimport arcbench.infra.store\n")
+
+    def fresh() -> str:
+        fp.code_fingerprint.cache_clear()
+        return fp.code_fingerprint(script)
+
+    base = fresh()
+    assert fresh() == base  # deterministic
+    (fake_package / "unused.py").write_text("x = 1\n")
+    assert fresh() == base  # not imported
+    (fake_package / "store.py").write_text("x = 1\n")
+    assert fresh() == base  # infrastructure
+    (fake_package / "stats.py").write_text("x = 1\n")
+    changed = fresh()
+    assert changed != base  # imported transitively, inside a function
+    Path(script).write_text(Path(script).read_text() + "# comment\n")
+    assert fresh() != changed  # the script itself
+
+
+def test_real_fetch_script_closure() -> None:
+    script = Path(__file__).resolve().parents[2] / "workflow" / "scripts" / "fetch_checkpoint.py"
+    closure = fp.imported_closure(script)
+    assert {"arcbench.infra.fetch", "arcbench.infra.records"} <= set(closure)
+    # The walk stops at infrastructure: what provenance and tracing import serves the record.
+    assert "arcbench.layout" not in closure and "arcbench.infra.tracing" not in closure
+
+
+def test_score_script_closure_has_the_computation() -> None:
+    script = Path(__file__).resolve().parents[2] / "workflow" / "scripts" / "score.py"
+    closure = set(fp.imported_closure(script))
+    assert {
+        "arcbench.models.scorers",
+        "arcbench.models.objectives",
+        "arcbench.models.rollout",
+    } <= closure
+    assert "arcbench.layout" not in closure

@@ -1,0 +1,79 @@
+"""OS-level open tracing: parsing strace's output and resolving paths to artifacts."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from arcbench.infra import tracing
+from arcbench.infra.store import Store, sha256_file
+
+TRACE = """\
+101 openat(AT_FDCWD</w>, "results/candidates/wall/test/anchors.parquet", O_RDONLY) = 3</w/results/candidates/wall/test/anchors.parquet>
+101 openat(AT_FDCWD</w>, "out.tmp", O_WRONLY|O_CREAT|O_TRUNC, 0666) = 4</w/results/out.tmp>
+102 openat(AT_FDCWD</w>, "results", O_RDONLY|O_DIRECTORY) = 5</w/results>
+103 openat(AT_FDCWD</w>, "/w/results/models/wall/dinov2/encoder.pth", O_RDONLY|O_CLOEXEC <unfinished ...>
+103 <... openat resumed>) = 6</w/results/models/wall/dinov2/encoder.pth>
+101 openat(AT_FDCWD</w>, "missing", O_RDONLY) = -1 ENOENT (No such file or directory)
+101 openat(AT_FDCWD</w>, "gone", O_RDONLY) = 7</w/tmp/gone (deleted)>
+101 openat(AT_FDCWD</w>, "results/candidates/wall/test/anchors.parquet", O_RDONLY) = 3</w/results/candidates/wall/test/anchors.parquet>
+101 openat(AT_FDCWD</w>, "{marker}", O_RDONLY) = -1 ENOENT (No such file or directory)
+101 openat(AT_FDCWD</w>, "results/candidates/wall/test/costs.parquet", O_RDONLY) = 3</w/results/candidates/wall/test/costs.parquet>
+"""
+
+
+def test_read_opens_keeps_reads_before_the_marker(tmp_path: Path) -> None:
+    trace = tmp_path / "t.strace"
+    trace.write_text(TRACE.format(marker=tracing.MARKER))
+    assert tracing.read_opens(trace) == [
+        "/w/results/candidates/wall/test/anchors.parquet",  # once, though opened twice
+        "/w/results/models/wall/dinov2/encoder.pth",  # from the resumed line
+    ]  # writes, directories, failures, deleted files and opens after the marker are not reads
+
+
+def test_read_opens_without_marker_is_an_error(tmp_path: Path, monkeypatch) -> None:
+    trace = tmp_path / "t.strace"
+    trace.write_text('101 openat(AT_FDCWD, "a", O_RDONLY) = 3</a>\n')
+    monkeypatch.setattr(tracing, "_WAIT_S", 0.1)
+    with pytest.raises(tracing.TracingUnavailable, match="marker never reached"):
+        tracing.read_opens(trace)
+
+
+def test_resolve_maps_results_files_and_store_objects_to_artifacts(tmp_path: Path) -> None:
+    store = Store(tmp_path / "store")
+    costs = tmp_path / "results" / "candidates" / "wall" / "test" / "costs.parquet"
+    costs.parent.mkdir(parents=True)
+    costs.write_bytes(b"costs bytes")
+    sha = store.put_file(costs)
+    other = store.put_bytes(b"no record made these")
+    record = {"outputs": [{"path": "results/candidates/wall/test/costs.parquet", "sha256": sha}]}
+
+    def producers(s: str) -> list:
+        return [("rec", record)] if s == sha else []
+
+    paths = [
+        str(costs),
+        str(store.object_path(sha)),
+        str(store.object_path(other)),
+        str(tmp_path / "src" / "module.py"),  # not a workflow artifact
+        str(tmp_path / "results"),  # a directory
+    ]
+    entries = tracing.resolve(paths, tmp_path, store, producers)
+    assert [(e["via"], e["artifact"], e["role"], e["split"]) for e in entries] == [
+        ("workdir", "results/candidates/wall/test/costs.parquet", "costs", "test"),
+        ("store", "results/candidates/wall/test/costs.parquet", "costs", "test"),
+        ("store", None, "unknown", None),
+    ]
+    assert entries[0]["sha256"] == sha256_file(costs) == entries[1]["sha256"]
+    own = tracing.resolve(paths, tmp_path, store, producers, own={sha, other})
+    assert [e["via"] for e in own] == ["workdir"]
+
+
+def test_missing_strace_is_a_clear_error(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.delenv(tracing.TRACE_ENV, raising=False)
+    monkeypatch.setenv("PATH", str(tmp_path))
+    with pytest.raises(tracing.TracingUnavailable, match="needs strace"):
+        tracing.ensure_traced()
+    assert os.environ.get(tracing.TRACE_ENV) is None

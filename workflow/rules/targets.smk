@@ -1,0 +1,85 @@
+# Target lists: what `rule all` builds, and the output sets other stages audit (the leakage
+# audit of everything, the reproducibility check).
+
+
+def dataset_outputs():
+    return [
+        path(name, env=env)
+        for env in sorted(config["scales"][SCALE]["datasets"])
+        for name in ("dataset", "dataset_stats")
+    ]
+
+
+def pool_outputs():
+    """Every pool and its costs at the configured scale."""
+    return [
+        path(name, env=env, split=split)
+        for env, split in sorted(POOLS)
+        for name in ("anchors", "candidates", "costs")
+    ]
+
+
+def score_outputs(models=None, envs=None):
+    """Every score table of the given models (default: the configured model source)."""
+    sc = config["scoring"]
+    return [
+        path("scores", env=env, split=split, model=model, scorer=scorer)
+        for model in (models or [MODEL])
+        for env in (envs or sc["envs"])
+        for split in sc["splits"]
+        for scorer in sc["scorers"]
+    ]
+
+
+def variant_outputs():
+    """Encoder-swap and undertraining scores (local models only; not part of the main job)."""
+    if MODEL != "local":
+        return []
+    main = config["local_models"]["variant"]
+    swap = [f"local_{v}" for v in ENCODER_OBJECTIVES if v != main]
+    epochs = config["scales"][SCALE]["training"]["undertraining_epochs"]
+    return score_outputs(swap + [f"local_ep{e}" for e in epochs], envs=VARIANT_ENVS)
+
+
+def probe_outputs(env):
+    """Every file the probe's jobs write for one env."""
+    return (
+        [path("latent_features", env=env, split=s) for s in ("train", "val", "test")]
+        + [path(name, env=env) for name in ("selection", "alternatives", "terminals")]
+        + [probe_scores(env, name) for name in PROBE_SCORERS]
+    )
+
+
+def probe_scores(env, scorer):
+    return path("scores", env=env, split="test", model="probe", scorer=scorer)
+
+
+def diagnostic_scores(env):
+    return [
+        path("scores", env=env, split="test", model="diagnostic", scorer=s)
+        for s in DIAGNOSTIC_SCORERS
+    ]
+
+
+def table_outputs(*names):
+    return [path("table_csv", table=name) for name in names]
+
+
+def all_targets():
+    """Every table and figure the workflow defines; stages add theirs as they land."""
+    local = MODEL == "local"
+    figures = list(FIGURES) + (["vjepa_mirage_examples"] if local else [])
+    return (
+        dataset_outputs()
+        + pool_outputs()
+        + score_outputs()
+        + variant_outputs()
+        + [path("reproducibility"), path("leakage_all")]
+        + (table_outputs("undertraining") if local else [])
+        + table_outputs("official_audits", "maze_mirage")
+        + (table_outputs("vjepa_encoder_swap", "family_decomposition") if local else [])
+        + table_outputs("repair")
+        + [path("selection_audit"), path("reruns")]
+        + table_outputs("topology_stress", "cem_budget", "paper_comparison")
+        + [path(f"figure_{ext}", figure=f) for f in figures for ext in ("pdf", "png")]
+    )
