@@ -100,23 +100,9 @@ def _model(config: dict) -> WorldModel:
     )
 
 
-def run() -> list[tuple[str, str, float, float, str]]:
-    configure_torch(torch.get_num_threads())
-    config = load_yaml("config.yaml")
-    model, env = _model(config), PushTEnv()
-    families = tuple(config["envs"]["families"]["pusht"].items())
-    anchors, cands = (
-        pq.read_table(io.BytesIO(b))
-        for b in make_pool(PoolSpec("pusht", "test", (0,), 16, families, 30), 0, {})
-    )
-    scorer = [scorers.get("official_l2")]
-    batch = config["scoring"]["batch"]
-    n = cands.num_rows
-
-    ours = _best_rate(
-        n, lambda: scorers.score_with_model(model, env, anchors, cands, scorer, batch=batch)
-    )
-
+def _raw_unroll_rate(model: WorldModel, n: int, batch: int) -> float:
+    """The raw limit: the predictor unrolled over random latents in the scoring batch size,
+    with no rendering, encoding or objective."""
     c = model.predictor.config
     v = torch.randn(n, model.tokens, c.enc_dim)
     p = torch.randn(n, model.tokens, c.proprio_emb_dim)
@@ -127,27 +113,13 @@ def run() -> list[tuple[str, str, float, float, str]]:
         for lo in range(0, n, batch):
             unroll(model.predictor, v[lo : lo + batch], p[lo : lo + batch], a[:, lo : lo + batch])
 
-    raw = _best_rate(n, raw_unroll)
+    return _best_rate(n, raw_unroll)
 
-    few = cands.slice(0, 32)
-    unroll_single = _best_rate(
-        few.num_rows, lambda: scorers.score_with_model(model, env, anchors, few, scorer, batch=1)
-    )
 
-    # The loop a script without batching or caching runs: per candidate, render and encode its
-    # anchor's context and goal, then unroll that one candidate.
-    ids = anchors.column("anchor_id").to_pylist()
-    rows = [ids.index(a) for a in few.column("anchor_id").to_pylist()]
-
-    def one_at_a_time() -> None:
-        for i, row in enumerate(rows):
-            scorers.score_with_model(
-                model, env, anchors.slice(row, 1), few.slice(i, 1), scorer, batch=1
-            )
-
-    naive = _best_rate(few.num_rows, one_at_a_time)
-    bound = _peak_flops() / _flops_per_candidate(model, batch)
-    reach = "within" if naive * GOAL <= bound else "beyond"
+def _rows(
+    ours: float, raw: float, bound: float, naive: float, unroll_single: float, reach: str
+) -> list[tuple[str, str, float, float, str]]:
+    """The printed rows: each measured rate beside the limit it is compared with."""
     return [
         (
             "scoring (batched)",
@@ -178,3 +150,44 @@ def run() -> list[tuple[str, str, float, float, str]]:
             "observations already cached",
         ),
     ]
+
+
+def run() -> list[tuple[str, str, float, float, str]]:
+    configure_torch(torch.get_num_threads())
+    config = load_yaml("config.yaml")
+    model, env = _model(config), PushTEnv()
+    families = tuple(config["envs"]["families"]["pusht"].items())
+    anchors, cands = (
+        pq.read_table(io.BytesIO(b))
+        for b in make_pool(PoolSpec("pusht", "test", (0,), 16, families, 30), 0, {})
+    )
+    scorer = [scorers.get("official_l2")]
+    batch = config["scoring"]["batch"]
+    n = cands.num_rows
+
+    ours = _best_rate(
+        n, lambda: scorers.score_with_model(model, env, anchors, cands, scorer, batch=batch)
+    )
+
+    raw = _raw_unroll_rate(model, n, batch)
+
+    few = cands.slice(0, 32)
+    unroll_single = _best_rate(
+        few.num_rows, lambda: scorers.score_with_model(model, env, anchors, few, scorer, batch=1)
+    )
+
+    # The loop a script without batching or caching runs: per candidate, render and encode its
+    # anchor's context and goal, then unroll that one candidate.
+    ids = anchors.column("anchor_id").to_pylist()
+    rows = [ids.index(a) for a in few.column("anchor_id").to_pylist()]
+
+    def one_at_a_time() -> None:
+        for i, row in enumerate(rows):
+            scorers.score_with_model(
+                model, env, anchors.slice(row, 1), few.slice(i, 1), scorer, batch=1
+            )
+
+    naive = _best_rate(few.num_rows, one_at_a_time)
+    bound = _peak_flops() / _flops_per_candidate(model, batch)
+    reach = "within" if naive * GOAL <= bound else "beyond"
+    return _rows(ours, raw, bound, naive, unroll_single, reach)

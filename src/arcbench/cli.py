@@ -10,6 +10,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -140,7 +141,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="store root (default: $ARCBENCH_STORE, config.yaml `store:`, .arcbench/store)",
     )
     sub = parser.add_subparsers(dest="command", required=True)
+    for add in (_store_commands, _prov_command, _lock_commands, _audit_command):
+        add(sub)
+    return parser
 
+
+def _store_commands(sub: Any) -> None:
     store = sub.add_parser("store", help="content-addressed artifact store").add_subparsers(
         dest="action", required=True
     )
@@ -163,12 +169,17 @@ def build_parser() -> argparse.ArgumentParser:
         "ls", help="list objects with size and the paths that produced them"
     ).set_defaults(func=cmd_ls)
 
+
+def _prov_command(sub: Any) -> None:
     prov = sub.add_parser("prov", help="lineage of a workflow artifact back to its sources")
     prov.add_argument("path")
     fmt = prov.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true", help="the lineage tree as JSON")
     fmt.add_argument("--dot", action="store_true", help="the lineage graph as Graphviz")
     prov.set_defaults(func=cmd_prov)
+
+
+def _lock_commands(sub: Any) -> None:
     lock = sub.add_parser("lock", help="locks on the held-out test split").add_subparsers(
         dest="action", required=True
     )
@@ -190,6 +201,8 @@ def build_parser() -> argparse.ArgumentParser:
     issue.add_argument("--locks", help="lock folder (default: config `locks:`)")
     issue.set_defaults(func=cmd_lock_issue)
 
+
+def _audit_command(sub: Any) -> None:
     aud = sub.add_parser(
         "audit", help="audit your own score table against a stored pool's candidates and costs"
     )
@@ -204,7 +217,6 @@ def build_parser() -> argparse.ArgumentParser:
     aud.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples")
     aud.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     aud.set_defaults(func=cmd_audit)
-    return parser
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -51,13 +51,14 @@ PATHS = SimpleNamespace(**{name: template for name, (_, template) in TEMPLATES.i
 _WILDCARD = re.compile(r"\{(\w+)\}")
 
 
-def path(name: str, results: str | Path = RESULTS, **wildcards: object) -> str:
-    """The path of artifact `name` with its wildcards filled in, under another results folder
-    if `results` is given (the CLI's `--results`); a missing wildcard is an error naming it."""
-    template = TEMPLATES[name][1]
+def path(artifact: str, results: str | Path = RESULTS, /, **wildcards: object) -> str:
+    """The path of `artifact` (a template name) with its wildcards filled in, under another
+    results folder if `results` is given (the CLI's `--results`); a missing wildcard is an
+    error naming it. Positional-only, so that `name` can be a wildcard (the checkpoints')."""
+    template = TEMPLATES[artifact][1]
     missing = set(_WILDCARD.findall(template)) - set(wildcards)
     if missing:
-        raise KeyError(f"layout path '{name}' ({template}) needs {', '.join(sorted(missing))}")
+        raise KeyError(f"layout path '{artifact}' ({template}) needs {', '.join(sorted(missing))}")
     filled = template.format(**wildcards)
     if str(results) != RESULTS and filled.startswith(RESULTS + "/"):
         filled = str(Path(results) / filled.removeprefix(RESULTS + "/"))

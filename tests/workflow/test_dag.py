@@ -117,16 +117,26 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "probe_features": 3 * probe_envs,
         "score": score_jobs,
     }
+    leakage_chain = {  # every audit and every table that depends on one
+        "leakage_audit": audits,
+        "leakage_audit_all": 1,
+        **{k: 1 for k in model_tables},
+        **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
+        "figure_examples": 1,
+    }
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
-        "src/arcbench/store.py": {},  # infrastructure: never reruns anything
-        "src/arcbench/tracing.py": {},  # infrastructure: how opens are recorded
-        "src/arcbench/metrics.py": {
+        "src/arcbench/infra/store.py": {},  # infrastructure: never reruns anything
+        "src/arcbench/infra/tracing.py": {},  # infrastructure: how opens are recorded
+        "src/arcbench/infra/job.py": {},  # infrastructure: the job contract
+        "src/arcbench/layout.py": leakage_chain,  # the artifact roles the audit reads
+        "src/arcbench/audit/metrics.py": {
             **model_tables,
             **probe_chain,
             **one("topology_stress", "figure_examples"),
         },
-        "src/arcbench/audits.py": one(
+        "src/arcbench/audit/summaries.py": one(
+            "undertraining_table",
             "family_decomposition",
             "maze_mirage",
             "official_audits",
@@ -135,31 +145,25 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "vjepa_encoder_swap",
             "paper_comparison",
         ),
-        "src/arcbench/decomposition.py": one(
+        "src/arcbench/audit/decomposition.py": one(
             "vjepa_encoder_swap", "family_decomposition", "paper_comparison"
         ),
-        "src/arcbench/comparison.py": one("paper_comparison"),
-        "src/arcbench/figures.py": {"figure": len(FIGURES), "figure_examples": 1},
-        "src/arcbench/examples.py": one("figure_examples"),
-        "src/arcbench/probe.py": probe_chain,
-        "src/arcbench/budget.py": one("cem_budget"),
-        "src/arcbench/repair.py": one(
+        "src/arcbench/audit/comparison.py": one("paper_comparison"),
+        "src/arcbench/report/figures.py": {"figure": len(FIGURES), "figure_examples": 1},
+        "src/arcbench/report/examples.py": one("figure_examples"),
+        "src/arcbench/probe/models.py": probe_chain,
+        "src/arcbench/audit/budget.py": one("cem_budget"),
+        "src/arcbench/probe/repair.py": one(
             "probe_reruns", "repair_table", "selection_audit", "paper_comparison"
         ),
-        "src/arcbench/leakage.py": {  # every audit and every table that depends on one
-            "leakage_audit": audits,
-            "leakage_audit_all": 1,
-            **{k: 1 for k in model_tables},
-            **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
-            "figure_examples": 1,
-        },
-        "src/arcbench/objectives.py": {
+        "src/arcbench/audit/leakage.py": leakage_chain,
+        "src/arcbench/models/objectives.py": {
             **after_scores,
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
             **one("topology_stress", "figure_examples"),
             "leakage_audit": audits,
         },
-        "src/arcbench/execution.py": {
+        "src/arcbench/pools/execution.py": {
             "candidate_costs": total,
             "diagnostic_score": topology,
             **model_tables,
@@ -190,7 +194,14 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **one("probe_reruns", "cem_budget", "repair_table", "selection_audit"),
             **one("paper_comparison"),
         },
-        "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via provenance
+        "src/arcbench/formats/arrays.py": {  # the datasets' and the probe features' npz
+            "dataset": 4,
+            **models,
+            **after_scores,
+            "leakage_audit": score_jobs + probe_envs,
+            "figure_examples": 1,
+        },
+        "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via the job
             "dataset": 4,
             "candidate_pool": total,
             "candidate_costs": total,

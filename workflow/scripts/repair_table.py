@@ -1,8 +1,8 @@
 """Table 4: per probe domain, the hard baseline, the probe, the raw latent scorer and the
-negative control on the locked test split (arcbench.probe.repair)."""
+negative control on the locked test split (arcbench.probe.table)."""
 
 from arcbench.infra.job import job
-from arcbench.probe.repair import REPAIR, repair_rows
+from arcbench.probe.table import REPAIR, repair_rows
 from arcbench.report.writers import write_table
 
 with job(snakemake) as j:

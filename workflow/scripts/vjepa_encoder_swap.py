@@ -1,11 +1,11 @@
 """Table 3: per environment x frozen backbone, the rankability summary and the dominant
 top-pick family.
-(rows: arcbench.report.rows.encoder_swap)."""
+(rows: arcbench.report.swap_rows.encoder_swap)."""
 
 from arcbench.infra.job import job
-from arcbench.report import rows
+from arcbench.report import swap_rows
 from arcbench.report.writers import write_table
 
 with job(snakemake) as j:
-    table = rows.encoder_swap(snakemake.params.entries, snakemake.params.settings)
-    write_table(j, snakemake.output, table, rows.ENCODER_SWAP)
+    table = swap_rows.encoder_swap(snakemake.params.entries, snakemake.params.settings)
+    write_table(j, snakemake.output, table, swap_rows.ENCODER_SWAP)

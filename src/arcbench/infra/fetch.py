@@ -79,6 +79,32 @@ def fetch(
     partial_dir.mkdir(parents=True, exist_ok=True)
     partial = partial_dir / (hashlib.sha256(entry.url.encode()).hexdigest()[:32] + ".part")
 
+    _download_with_retries(entry, partial, retries, backoff, timeout, progress)
+
+    size = partial.stat().st_size
+    actual = sha256_file(partial)
+    if entry.size is not None and size != entry.size:
+        partial.unlink()
+        raise FetchError(
+            f"checkpoint '{entry.name}': {entry.url}: expected size {entry.size} bytes, got {size}; nothing was stored"
+        )
+    if entry.sha256 is not None and actual != entry.sha256.lower():
+        partial.unlink()
+        raise ChecksumMismatch(f"checkpoint '{entry.name}' ({entry.url})", entry.sha256, actual)
+    store.adopt(partial, actual)
+    return FetchResult(sha256=actual, size=size, pinned=entry.sha256 is not None)
+
+
+def _download_with_retries(
+    entry: CheckpointEntry,
+    partial: Path,
+    retries: int,
+    backoff: float,
+    timeout: float,
+    progress: ProgressFn | None,
+) -> None:
+    """Attempt the download up to `retries + 1` times with exponential back-off; a client
+    error (4xx other than 408/429) will not go away by retrying, so it stops at once."""
     error: Exception | None = None
     for attempt in range(retries + 1):
         if attempt:
@@ -101,19 +127,6 @@ def fetch(
         raise FetchError(
             f"checkpoint '{entry.name}': {entry.url} failed after {attempt + 1} attempt(s): {error}"
         )
-
-    size = partial.stat().st_size
-    actual = sha256_file(partial)
-    if entry.size is not None and size != entry.size:
-        partial.unlink()
-        raise FetchError(
-            f"checkpoint '{entry.name}': {entry.url}: expected size {entry.size} bytes, got {size}; nothing was stored"
-        )
-    if entry.sha256 is not None and actual != entry.sha256.lower():
-        partial.unlink()
-        raise ChecksumMismatch(f"checkpoint '{entry.name}' ({entry.url})", entry.sha256, actual)
-    store.adopt(partial, actual)
-    return FetchResult(sha256=actual, size=size, pinned=entry.sha256 is not None)
 
 
 def _download(url: str, partial: Path, timeout: float, progress: ProgressFn | None) -> None:

@@ -130,6 +130,26 @@ def pretrain_encoder(
     return teacher.cpu().eval()
 
 
+def _temporal_head(config: ViTConfig) -> nn.ModuleDict:
+    """The video objective's head: one transformer layer over the tokens of both frames (so a
+    masked token can be predicted from the other frame), then a linear map to the target."""
+    dim = config.embed_dim
+    layer = nn.TransformerEncoderLayer(
+        dim,
+        nhead=config.num_heads,
+        dim_feedforward=2 * dim,
+        batch_first=True,
+        norm_first=True,
+        dropout=0.0,
+    )
+    return nn.ModuleDict(
+        {
+            "mix": nn.TransformerEncoder(layer, num_layers=1, enable_nested_tensor=False),
+            "out": nn.Linear(dim, dim),
+        }
+    )
+
+
 def pretrain_video_encoder(
     clips: np.ndarray,
     config: ViTConfig,
@@ -152,20 +172,7 @@ def pretrain_video_encoder(
     init_weights(student, gen)
     teacher = copy.deepcopy(student).requires_grad_(False)
     dim = config.embed_dim
-    layer = nn.TransformerEncoderLayer(
-        dim,
-        nhead=config.num_heads,
-        dim_feedforward=2 * dim,
-        batch_first=True,
-        norm_first=True,
-        dropout=0.0,
-    )
-    head = nn.ModuleDict(
-        {
-            "mix": nn.TransformerEncoder(layer, num_layers=1, enable_nested_tensor=False),
-            "out": nn.Linear(dim, dim),
-        }
-    )
+    head = _temporal_head(config)
     frame_embed = nn.Parameter(torch.zeros(2, 1, dim))
     init_weights(head, gen)
     for module in (student, teacher, head):
@@ -219,6 +226,37 @@ def encode_frames(
     return tokens.reshape(*images.shape[:-3], *tokens.shape[-2:])
 
 
+def _window_loss(
+    predictor: AdaLNPredictor,
+    z: torch.Tensor,
+    p: torch.Tensor,
+    a: torch.Tensor,
+    hist: int,
+    rollout_steps: int,
+) -> torch.Tensor:
+    """Loss of one batch of windows: visual + proprio-feature MSE of the teacher-forced outputs,
+    then of each rollout step fed its own predictions (proprio targets detached).
+
+    z [B, span+1, N, E] frozen latents, p [B, span+1, N, P] proprio features, a [B, span, A].
+    """
+    target_p = p.detach()
+    out_v, out_p = predictor(z[:, :hist], a[:, :hist], p[:, :hist])
+    loss = F.mse_loss(out_v, z[:, 1 : hist + 1]) + F.mse_loss(out_p, target_p[:, 1 : hist + 1])
+    ctx_v, ctx_p = z[:, :hist], p[:, :hist]
+    last_v, last_p = out_v[:, -1:], out_p[:, -1:]
+    for r in range(1, rollout_steps):
+        ctx_v = torch.cat([ctx_v[:, 1:], last_v], dim=1)
+        ctx_p = torch.cat([ctx_p[:, 1:], last_p], dim=1)
+        roll_v, roll_p = predictor(ctx_v, a[:, r : r + hist], ctx_p)
+        last_v, last_p = roll_v[:, -1:], roll_p[:, -1:]
+        loss = (
+            loss
+            + F.mse_loss(last_v[:, 0], z[:, hist + r])
+            + F.mse_loss(last_p[:, 0], target_p[:, hist + r])
+        )
+    return loss
+
+
 def train_predictor(
     latents: np.ndarray,
     proprio: np.ndarray,
@@ -269,23 +307,7 @@ def train_predictor(
             z = z_all[sel[:, :1], frame_idx].to(device)  # [B, span+1, N, E]
             p = prop_enc(p_all[sel[:, :1], frame_idx].to(device), tokens)
             a = a_all[sel[:, :1], frame_idx[:, :span]].to(device)
-            target_p = p.detach()
-            out_v, out_p = predictor(z[:, :hist], a[:, :hist], p[:, :hist])
-            loss = F.mse_loss(out_v, z[:, 1 : hist + 1]) + F.mse_loss(
-                out_p, target_p[:, 1 : hist + 1]
-            )
-            ctx_v, ctx_p = z[:, :hist], p[:, :hist]
-            last_v, last_p = out_v[:, -1:], out_p[:, -1:]
-            for r in range(1, rollout_steps):
-                ctx_v = torch.cat([ctx_v[:, 1:], last_v], dim=1)
-                ctx_p = torch.cat([ctx_p[:, 1:], last_p], dim=1)
-                roll_v, roll_p = predictor(ctx_v, a[:, r : r + hist], ctx_p)
-                last_v, last_p = roll_v[:, -1:], roll_p[:, -1:]
-                loss = (
-                    loss
-                    + F.mse_loss(last_v[:, 0], z[:, hist + r])
-                    + F.mse_loss(last_p[:, 0], target_p[:, hist + r])
-                )
+            loss = _window_loss(predictor, z, p, a, hist, rollout_steps)
             _step(opt, loss, lr, step, total)
             step += 1
             if progress is not None:

@@ -1,5 +1,5 @@
-"""The rows of the fixed-candidate audit tables (Tables 2, 3 and 5, the maze Mirage rates, the
-family decomposition and the undertraining control), each from the table's entries: the paths
+"""The rows of the fixed-candidate audit tables (Tables 2 and 5, the maze Mirage rates and the
+undertraining control; the encoder-swap tables are in `arcbench.report.swap_rows`), each from the table's entries: the paths
 of the score tables it audits and of the pools they are audited on (`workflow/rules/tables.smk`).
 
 Each builder returns the rows (written to CSV as they are) and each table has a `TexSpec` for
@@ -11,14 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 from arcbench.audit import metrics
-from arcbench.audit.decomposition import dominant, family_rows, top_pick_families
-from arcbench.audit.summaries import (
-    anchor_metrics,
-    model_label,
-    regret_cell,
-    summarise_anchors,
-    summarise_entry,
-)
+from arcbench.audit.summaries import model_label, regret_cell, summarise_entry
 from arcbench.formats import tables
 from arcbench.report.writers import TexSpec
 
@@ -27,7 +20,7 @@ Rows = list[dict[str, Any]]
 REGRET_HEADER = "Mean top-1 regret [95\\% CI]"
 
 
-def _regret(row: dict[str, Any]) -> dict[str, Any]:
+def regret(row: dict[str, Any]) -> dict[str, Any]:
     return {"regret": regret_cell(row)}
 
 
@@ -53,7 +46,7 @@ OFFICIAL_AUDITS = TexSpec(
     ],
     "Generated-candidate scoring audits of the latent planning objective (model source named "
     "in each row).",
-    _regret,
+    regret,
 )
 
 
@@ -82,81 +75,6 @@ MAZE_MIRAGE = TexSpec(
 )
 
 
-def encoder_swap(entries: list[Entry], settings: dict[str, Any]) -> Rows:
-    """Table 3: per env x frozen backbone (predictor, objective, candidates and budget fixed),
-    the rankability summary and the dominant top-pick family."""
-    rows = []
-    for entry in entries:
-        scores = tables.read("scores", entry["scores"])
-        candidates = tables.read("candidates", entry["candidates"])
-        costs, anchors = (tables.read(k, entry[k]) for k in ("costs", "anchors"))
-        per = anchor_metrics(scores, costs, anchors)
-        row = summarise_anchors(per, settings["level"], settings["resamples"], settings["seed"])
-        counts = top_pick_families(per[per["useful"]], candidates)
-        rows.append(
-            {
-                "env": entry["env"],
-                "backbone": entry["backbone"],
-                "backbone_label": entry["label"],
-                "model": model_label(scores),
-                **row,
-                "useful_of": f"{row['useful']}/{row['anchors']}",
-                "dominant_top_pick_family": counts.index[0],
-                "top_pick_families": dominant(counts, row["useful"]),
-            }
-        )
-    return rows
-
-
-ENCODER_SWAP = TexSpec(
-    [
-        ("env", "Environment"),
-        ("backbone_label", "Backbone"),
-        ("useful_of", "Useful"),
-        ("regret", REGRET_HEADER),
-        ("wrong_rate", "Wrong rate"),
-        ("hit@1", "Hit@1"),
-        ("hit@3", "Hit@3"),
-        ("spearman", "Spearman"),
-        ("top_pick_families", "Dominant top-pick family"),
-    ],
-    "Controlled encoder-swap audit: only the frozen visual backbone changes (predictor, "
-    "objective, candidates and training budget fixed); models trained locally in this DAG.",
-    _regret,
-)
-
-
-def family_decomposition(entries: list[Entry]) -> Rows:
-    """Per encoder-swap model: family-mean Spearman against within-family concordance."""
-    rows = []
-    for entry in entries:
-        scores = tables.read("scores", entry["scores"])
-        costs, candidates = (tables.read(k, entry[k]) for k in ("costs", "candidates"))
-        rows.append(
-            {
-                "env": entry["env"],
-                "backbone": entry["backbone"],
-                "backbone_label": entry["label"],
-                "model": model_label(scores),
-                **family_rows(scores, costs, candidates),
-            }
-        )
-    return rows
-
-
-FAMILY_DECOMPOSITION = TexSpec(
-    [
-        ("env", "Environment"),
-        ("backbone_label", "Backbone"),
-        ("spearman", "Spearman"),
-        ("family_mean_spearman", "Family-mean Spearman"),
-        ("within_family_concordance", "Within-family concordance"),
-        ("top_pick_families", "Top-pick families"),
-    ],
-    "Between- vs within-family rank signal over useful anchors (0.5 = no signal).",
-)
-
-
 def topology_stress(entries: list[Entry], settings: dict[str, Any]) -> Rows:
     """Table 5: terminal-distance scorers against the breadth-first true cost."""
     rows = []
@@ -179,11 +97,11 @@ TOPOLOGY_STRESS = TexSpec(
     ],
     "Topology-stress diagnosis (diagnostic scorers read executed terminals by design; "
     "no training, no selection).",
-    _regret,
+    regret,
 )
 
 UNDERTRAINING_MEANS = {
-    "mean_top1_regret": "top1_regret",
+    "mean_top1regret": "top1regret",
     "wrong_rate": "wrong",
     "hit@1": "hit@1",
     "hit@3": "hit@3",

@@ -1,16 +1,15 @@
-"""Run records, the output index, lineage walks and the job context used by rule scripts."""
+"""The job context used by rule scripts: atomic outputs, the run record, failure clean-up, the
+JSON writer."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
 
-from arcbench.infra.errors import ArcbenchError, NotAnArtifact
+from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.job import Job, job
-from arcbench.infra.lineage import format_dot, format_tree, lineage
 from arcbench.infra.records import Records
 from arcbench.infra.store import Store, sha256_file
 
@@ -83,48 +82,13 @@ def test_undeclared_or_missing_outputs_are_errors(
         j.finish()
 
 
-def test_lineage_walks_back_to_sources(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.chdir(tmp_path)
-    store = Store(tmp_path / "store")
-    Path("config.txt").write_text("cfg")
-    first = Job("make_a", {"env": "wall"}, ["config.txt"], ["a.bin"], {"code": "c1"}, 1, store)
-    first.sources.append({"url": "file:///upstream.pth", "sha256": "f" * 64})
-    first.write_bytes("a.bin", b"A")
-    first.finish()
-    second = Job(
-        "make_b", {"env": "wall"}, ["a.bin", "config.txt"], ["b.bin"], {"code": "c2"}, 1, store
-    )
-    second.write_bytes("b.bin", b"B")
-    second.finish()
-
-    tree = lineage(store, "b.bin")
-    assert tree["job"]["rule"] == "make_b"
-    a_node, cfg_node = tree["job"]["inputs"]
-    assert a_node["job"]["rule"] == "make_a" and a_node["sha256"] == sha256_file("a.bin")
-    assert a_node["job"]["sources"][0]["url"] == "file:///upstream.pth"
-    assert cfg_node["job"] is None
-    json.dumps(tree)  # serialisable
-    text = format_tree(tree)
-    assert (
-        "make_b" in text
-        and "make_a" in text
-        and "(source file)" in text
-        and "file:///upstream.pth" in text
-    )
-    dot = format_dot(tree)
-    assert dot.startswith("digraph") and "make_a" in dot and dot.count("->") >= 4
-
-
-def test_lineage_of_a_foreign_or_edited_file_is_not_an_artifact(
+def test_write_json_is_sorted_indented_and_declared(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.chdir(tmp_path)
-    store = Store(tmp_path / "store")
-    j = Job("make_a", {}, [], ["a.bin"], {}, 1, store)
-    j.write_bytes("a.bin", b"A")
-    j.finish()
-    Path("a.bin").write_bytes(b"edited by hand")
-    with pytest.raises(NotAnArtifact, match="not a workflow artifact"):
-        lineage(store, "a.bin")
-    with pytest.raises(NotAnArtifact, match="no such file"):
-        lineage(store, "missing.bin")
+    j = Job("make_a", {}, [], ["a.json"], {}, 1, Store(tmp_path / "store"))
+    sha = j.write_json("a.json", {"b": 1.5, "a": [1, 2]})
+    assert Path("a.json").read_text() == '{\n  "a": [\n    1,\n    2\n  ],\n  "b": 1.5\n}\n'
+    assert j.store.read_bytes(sha) == Path("a.json").read_bytes()
+    with pytest.raises(ArcbenchError, match="not a declared output"):
+        j.write_json("other.json", {})

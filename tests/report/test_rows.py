@@ -1,0 +1,119 @@
+"""The table row builders, called outside Snakemake on the smoke build's files, give the very
+bytes the DAG wrote; and their typeset cells say what the paper's tables print."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from conftest import Workflow
+
+from arcbench import layout
+from arcbench.infra.config import load_yaml
+from arcbench.probe.table import REPAIR, repair_rows
+from arcbench.report import rows, swap_rows
+from arcbench.report.writers import table_bytes, to_csv
+
+pytestmark = pytest.mark.smoke
+
+
+def _entries(envs: tuple[str, ...], models: tuple[str, ...]) -> list[dict[str, str]]:
+    return [
+        {
+            "env": env,
+            "model": model,
+            "scores": layout.path(
+                "scores", env=env, split="test", model=model, scorer="official_l2"
+            ),
+            **{
+                k: layout.path(k, env=env, split="test") for k in ("costs", "anchors", "candidates")
+            },
+        }
+        for env in envs
+        for model in models
+    ]
+
+
+def _settings(smoke: Workflow) -> dict:
+    config = load_yaml(smoke.repo / "config.yaml")
+    return {**config["audits"], "seed": config["seed"]}
+
+
+def _table(name: str) -> tuple[bytes, bytes]:
+    csv, tex = (Path(layout.path(k, table=name)) for k in ("table_csv", "table_tex"))
+    return csv.read_bytes(), tex.read_bytes()
+
+
+def test_audit_tables_are_their_row_builders(smoke: Workflow, monkeypatch) -> None:
+    monkeypatch.chdir(smoke.workdir)
+    settings = _settings(smoke)
+    official = rows.official_audits(_entries(("pusht", "metaworld"), ("local",)), settings)
+    assert table_bytes(official, rows.OFFICIAL_AUDITS) == _table("official_audits")
+    assert [r["env"] for r in official] == ["pusht", "metaworld"]
+    assert all(0 <= r["wrong_rate"] <= 1 and r["useful"] <= r["anchors"] for r in official)
+    mirage = rows.maze_mirage(_entries(("pointmaze", "wall"), ("local",)), settings)
+    assert table_bytes(mirage, rows.MAZE_MIRAGE) == _table("maze_mirage")
+    swap = [
+        {**e, "backbone": variant, "label": label}
+        for variant, model, label in (
+            ("dinov2", "local", "DINOv2-role image encoder (local)"),
+            ("vjepa", "local_vjepa", "V-JEPA-role video encoder (local)"),
+            ("random", "local_random", "random-init frozen control (local)"),
+        )
+        for e in _entries(("pusht", "metaworld"), (model,))
+    ]
+    table = swap_rows.encoder_swap(swap, settings)
+    assert table_bytes(table, swap_rows.ENCODER_SWAP) == _table("vjepa_encoder_swap")
+    family = swap_rows.family_decomposition(swap)
+    assert table_bytes(family, swap_rows.FAMILY_DECOMPOSITION) == _table("family_decomposition")
+
+
+def test_repair_table_is_its_row_builder(smoke: Workflow, monkeypatch) -> None:
+    monkeypatch.chdir(smoke.workdir)
+    probe_envs = load_yaml(smoke.repo / "config.yaml")["probe"]["envs"]
+    entries = [
+        {
+            "env": env,
+            "costs": layout.path("costs", env=env, split="test"),
+            "terminals": layout.path("terminals", env=env),
+            "latent": layout.path(
+                "scores", env=env, split="test", model="local", scorer="official_l2"
+            ),
+            **{
+                n: layout.path("scores", env=env, split="test", model="probe", scorer=n)
+                for n in ("probe", "hard_baseline", "context_alignment")
+            },
+        }
+        for env in probe_envs
+    ]
+    table = repair_rows(entries, _settings(smoke))
+    assert table_bytes(table, REPAIR) == _table("repair")
+    hard = [r for r in table if r["method"] == "hard_baseline"]
+    assert all("improvement_vs_hard" not in r for r in hard)  # TeX prints --- there
+    assert b"---" in table_bytes(table, REPAIR)[1]
+
+
+def test_undertraining_rows_are_sorted_by_env_and_epochs(smoke: Workflow, monkeypatch) -> None:
+    monkeypatch.chdir(smoke.workdir)
+    training = load_yaml(smoke.repo / "config.yaml")["scales"]["smoke"]["training"]
+    sweep = [(training["predictor_epochs"], "local")]
+    sweep += [(e, f"local_ep{e}") for e in training["undertraining_epochs"]]
+    entries = [
+        {**e, "epochs": epochs}
+        for env in ("metaworld", "pusht")
+        for epochs, model in reversed(sweep)
+        for e in _entries((env,), (model,))
+    ]
+    table = rows.undertraining(entries)
+    assert to_csv(table) == Path(layout.path("table_csv", table="undertraining")).read_bytes()
+    keys = [(r["env"], r["predictor_epochs"]) for r in table]
+    assert keys == sorted(keys)
+
+
+def test_typeset_cells() -> None:
+    row = {"mean_top1_regret": 0.24349, "regret_ci_low": 0.2281, "regret_ci_high": 0.2569}
+    assert rows.regret(row) == {"regret": "0.243 [0.228, 0.257]"}
+    cells = rows.MAZE_MIRAGE.cells(
+        {"strong_mirage_anchors": 3, "useful": 8, "strong_mirage_rate": 0.375}
+    )
+    assert cells == {"mirage": "3/8", "pct": "37.5"}
