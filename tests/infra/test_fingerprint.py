@@ -13,15 +13,20 @@ from arcbench.infra import fingerprint as fp
 def fake_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     """A throw-away `arcbench` package: the fingerprint code reads sources, never imports them."""
     pkg = tmp_path / "arcbench"
-    (pkg / "envs").mkdir(parents=True)
+    for sub in ("envs", "audit", "infra"):
+        (pkg / sub).mkdir(parents=True)
+        (pkg / sub / "__init__.py").write_text("")
     (pkg / "__init__.py").write_text("")
-    (pkg / "envs" / "__init__.py").write_text("")
-    (pkg / "envs" / "wall.py").write_text("from . import base\nfrom ..metrics import regret\n")
+    (pkg / "envs" / "wall.py").write_text(
+        "from . import base\nfrom ..audit.metrics import regret\n"
+    )
     (pkg / "envs" / "base.py").write_text("import numpy\n")
-    (pkg / "metrics.py").write_text("def regret():\n    from arcbench import stats\n")
-    (pkg / "stats.py").write_text("")
-    (pkg / "store.py").write_text("")
-    (pkg / "unused.py").write_text("")
+    (pkg / "audit" / "metrics.py").write_text(
+        "def regret():\n    from arcbench.audit import stats\n"
+    )
+    (pkg / "audit" / "stats.py").write_text("")
+    (pkg / "infra" / "store.py").write_text("from arcbench.audit import unused\n")
+    (pkg / "audit" / "unused.py").write_text("")
     monkeypatch.setattr(fp, "PACKAGE_DIR", pkg)
     fp.code_fingerprint.cache_clear()
     yield pkg
@@ -40,13 +45,15 @@ def test_closure_follows_absolute_relative_and_nested_imports(
     script = _script(tmp_path, "from arcbench.envs import wall\nimport arcbench.infra.store\n")
     assert fp.imported_closure(script) == [
         "arcbench",
+        "arcbench.audit",
+        "arcbench.audit.metrics",
+        "arcbench.audit.stats",
         "arcbench.envs",
         "arcbench.envs.base",
         "arcbench.envs.wall",
-        "arcbench.audit.metrics",
-        "arcbench.audit.stats",
+        "arcbench.infra",
         "arcbench.infra.store",
-    ]
+    ]  # not arcbench.audit.unused: the walk does not follow what infrastructure imports
 
 
 def test_fingerprint_changes_with_imported_code_only(tmp_path: Path, fake_package: Path) -> None:
@@ -58,11 +65,11 @@ def test_fingerprint_changes_with_imported_code_only(tmp_path: Path, fake_packag
 
     base = fresh()
     assert fresh() == base  # deterministic
-    (fake_package / "unused.py").write_text("x = 1\n")
-    assert fresh() == base  # not imported
-    (fake_package / "store.py").write_text("x = 1\n")
-    assert fresh() == base  # infrastructure
-    (fake_package / "stats.py").write_text("x = 1\n")
+    (fake_package / "audit" / "unused.py").write_text("x = 1\n")
+    assert fresh() == base  # imported by infrastructure only
+    (fake_package / "infra" / "store.py").write_text("x = 1\n")
+    assert fresh() == base  # infrastructure, by the package rule
+    (fake_package / "audit" / "stats.py").write_text("x = 1\n")
     changed = fresh()
     assert changed != base  # imported transitively, inside a function
     Path(script).write_text(Path(script).read_text() + "# comment\n")
@@ -72,8 +79,9 @@ def test_fingerprint_changes_with_imported_code_only(tmp_path: Path, fake_packag
 def test_real_fetch_script_closure() -> None:
     script = Path(__file__).resolve().parents[2] / "workflow" / "scripts" / "fetch_checkpoint.py"
     closure = fp.imported_closure(script)
-    assert {"arcbench.infra.fetch", "arcbench.infra.records"} <= set(closure)
-    # The walk stops at infrastructure: what provenance and tracing import serves the record.
+    assert {"arcbench.infra.fetch", "arcbench.infra.job"} <= set(closure)
+    assert all(fp.is_infrastructure(n) for n in closure if n.startswith("arcbench.infra"))
+    # The walk stops at infrastructure: what the job and tracing import serves the record.
     assert "arcbench.layout" not in closure and "arcbench.infra.tracing" not in closure
 
 

@@ -112,7 +112,7 @@ def test_undertraining_rows_are_sorted_by_env_and_epochs(smoke: Workflow, monkey
 
 def test_typeset_cells() -> None:
     row = {"mean_top1_regret": 0.24349, "regret_ci_low": 0.2281, "regret_ci_high": 0.2569}
-    assert rows.regret(row) == {"regret": "0.243 [0.228, 0.257]"}
+    assert rows.regret_cells(row) == {"regret": "0.243 [0.228, 0.257]"}
     cells = rows.MAZE_MIRAGE.cells(
         {"strong_mirage_anchors": 3, "useful": 8, "strong_mirage_rate": 0.375}
     )

@@ -1,13 +1,7 @@
 # Stage: verified checkpoint download. The only rule that writes under resources/.
 
 
-def checkpoint_entry(wildcards):
-    """The config entry of one checkpoint, plus the download settings (both are params)."""
-    return {
-        **config["checkpoints"][wildcards.name],
-        "allow_unpinned": config["allow_unpinned"],
-        **config["fetch"],
-    }
+include: "helpers/checkpoints.smk"
 
 
 wildcard_constraints:

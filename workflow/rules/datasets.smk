@@ -2,10 +2,7 @@
 # normalisation statistics, collected in the real simulators.
 
 
-def dataset_spec(wildcards):
-    """Size of one env's offline dataset at the configured scale."""
-    entry = config["scales"][SCALE]["datasets"][wildcards.env]
-    return {"env": wildcards.env, "image_size": config["envs"]["image_size"], **entry}
+include: "helpers/datasets.smk"
 
 
 rule dataset:

@@ -1,19 +1,7 @@
 # Stage: the paper's figures (results/figures/*.{pdf,png}), each drawn from its result table.
 
 
-def examples_entries(wildcards):
-    """The test pools of Push-T and MetaWorld scored by the examples' backbone variant."""
-    return pool_entries(VARIANT_ENVS, [backbone_model(config["examples"]["variant"])])
-
-
-def examples_settings(wildcards):
-    ex = config["examples"]
-    return {
-        "frames": ex["frames"],
-        "size": ex["size"],
-        "label": f"{BACKBONES[ex['variant']]} + official_l2",
-        "env_settings": pool_env_settings(config),
-    }
+include: "helpers/figures.smk"
 
 
 rule figure:

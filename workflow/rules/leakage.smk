@@ -2,33 +2,7 @@
 # it), and over everything the workflow scores in results/audits/leakage.json.
 
 
-def leakage_file(model, env):
-    """The leakage audit of the score job of `model` on `env`'s pools; a table that reads
-    those score tables depends on it."""
-    return path("leakage", model=model, env=env)
-
-
-def leakage_files(entries):
-    """The leakage audits of the score tables named in a table's entries."""
-    pairs = sorted({(entry["model"], entry["env"]) for entry in entries})
-    return [leakage_file(model, env) for model, env in pairs]
-
-
-def leakage_inputs(wildcards):
-    """The audited artifacts: one model x env's score tables (for `probe`: everything the
-    probe's jobs wrote), or every one in the DAG."""
-    if not hasattr(wildcards, "model"):
-        return (
-            score_outputs()
-            + variant_outputs()
-            + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
-            + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
-        )
-    if wildcards.model == "probe":
-        return probe_outputs(wildcards.env)
-    if wildcards.model == "diagnostic":
-        return diagnostic_scores(wildcards.env)
-    return score_outputs([wildcards.model], envs=[wildcards.env])
+include: "helpers/leakage.smk"
 
 
 rule leakage_audit:

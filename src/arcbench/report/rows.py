@@ -20,7 +20,8 @@ Rows = list[dict[str, Any]]
 REGRET_HEADER = "Mean top-1 regret [95\\% CI]"
 
 
-def regret(row: dict[str, Any]) -> dict[str, Any]:
+def regret_cells(row: dict[str, Any]) -> dict[str, Any]:
+    """The TeX's `mean [lo, hi]` regret cell of a summary row."""
     return {"regret": regret_cell(row)}
 
 
@@ -46,7 +47,7 @@ OFFICIAL_AUDITS = TexSpec(
     ],
     "Generated-candidate scoring audits of the latent planning objective (model source named "
     "in each row).",
-    regret,
+    regret_cells,
 )
 
 
@@ -97,11 +98,11 @@ TOPOLOGY_STRESS = TexSpec(
     ],
     "Topology-stress diagnosis (diagnostic scorers read executed terminals by design; "
     "no training, no selection).",
-    regret,
+    regret_cells,
 )
 
 UNDERTRAINING_MEANS = {
-    "mean_top1regret": "top1regret",
+    "mean_top1_regret": "top1_regret",
     "wrong_rate": "wrong",
     "hit@1": "hit@1",
     "hit@3": "hit@3",

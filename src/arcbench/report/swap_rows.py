@@ -11,7 +11,7 @@ from typing import Any
 from arcbench.audit.decomposition import dominant, family_rows, top_pick_families
 from arcbench.audit.summaries import anchor_metrics, model_label, summarise_anchors
 from arcbench.formats import tables
-from arcbench.report.rows import REGRET_HEADER, Entry, Rows, regret
+from arcbench.report.rows import REGRET_HEADER, Entry, Rows, regret_cells
 from arcbench.report.writers import TexSpec
 
 
@@ -55,7 +55,7 @@ ENCODER_SWAP = TexSpec(
     ],
     "Controlled encoder-swap audit: only the frozen visual backbone changes (predictor, "
     "objective, candidates and training budget fixed); models trained locally in this DAG.",
-    regret,
+    regret_cells,
 )
 
 

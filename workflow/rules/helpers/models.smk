@@ -1,0 +1,79 @@
+# Input helpers and params of the models stage's rules (models.smk).
+
+
+def encoder_arch():
+    return {
+        **config["local_models"]["encoder"],
+        "img_size": config["envs"]["image_size"],
+    }
+
+
+def encoder_settings(wildcards):
+    """Architecture and budget of one local encoder (the image size is the datasets')."""
+    lm = config["local_models"]
+    return {
+        "arch": encoder_arch(),
+        "objective": ENCODER_OBJECTIVES[wildcards.variant],
+        "steps": config["scales"][SCALE]["training"]["encoder_steps"],
+        "batch": lm["encoder_batch"],
+        "lr": lm["encoder_lr"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+def predictor_settings(wildcards):
+    """Architecture and budget of one local predictor; the undertraining sweep sets its epochs."""
+    lm = config["local_models"]
+    epochs = getattr(wildcards, "epochs", None)
+    default = config["scales"][SCALE]["training"]["predictor_epochs"]
+    return {
+        "encoder_arch": encoder_arch(),
+        "arch": lm["predictor"],
+        "epochs": int(epochs) if epochs else default,
+        "batch": lm["predictor_batch"],
+        "lr": lm["predictor_lr"],
+        "hist": lm["hist"],
+        "rollout_steps": lm["rollout_steps"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+def local_model(name):
+    """Model name -> (encoder variant, predictor template): `local` is the main local model,
+    `local_<variant>` an encoder-swap variant, `local_ep<N>` the undertraining sweep's
+    N-epoch predictor on the main encoder."""
+    variant, predictor = config["local_models"]["variant"], {}
+    suffix = name.removeprefix("local").removeprefix("_")
+    if suffix.startswith("ep"):
+        predictor = {"epochs": suffix.removeprefix("ep")}
+    elif suffix:
+        variant = suffix
+    return variant, predictor
+
+
+def model_files(wildcards):
+    """Encoder and predictor of the scored model: trained locally, or the fetched releases."""
+    if wildcards.model.startswith("local"):
+        variant, epochs = local_model(wildcards.model)
+        where = {"env": wildcards.env, "variant": variant}
+        return {
+            "encoder": path("encoder", **where),
+            "predictor": path(
+                "predictor_epochs" if epochs else "predictor", **where, **epochs
+            ),
+        }
+    official = config["official"]
+    name = official["envs"][wildcards.env]["checkpoint"]
+    return {
+        "encoder": path("checkpoint", name=official["encoder"]["checkpoint"]),
+        "predictor": path("checkpoint", name=name),
+    }
+
+
+def backbone_model(variant):
+    """The model name of a local encoder-swap variant (the main variant is `local`)."""
+    return (
+        "local" if variant == config["local_models"]["variant"] else f"local_{variant}"
+    )

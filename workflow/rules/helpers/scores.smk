@@ -1,0 +1,52 @@
+# Input helpers and params of the scores stage's rules (scores.smk).
+
+
+def score_settings(wildcards):
+    """How a pool is scored; for official models also the released dims and DATA_STATS."""
+    local = wildcards.model.startswith("local")
+    settings = {
+        "device": config["device"],
+        "batch": config["scoring"]["batch"],
+        "source": "trained locally in this DAG" if local else "official release",
+        "official": {
+            "alpha": config["scoring"]["alpha"],
+            "ctxt_window": config["scoring"]["ctxt_window"],
+        },
+    }
+    if wildcards.model == "official":
+        settings["official"]["arch"] = official_arch(config["official"], wildcards.env)
+        settings["official"]["data_stats"] = official_data_stats(
+            config["official"], wildcards.env
+        )
+    return settings
+
+
+def reproducibility_tables(wildcards):
+    """One entry per stored official_l2 score table: the files and settings to re-score it."""
+    entries = []
+    for env in config["scoring"]["envs"]:
+        for split in config["scoring"]["splits"]:
+            w = Namespace(env=env, split=split, model=MODEL)
+            entries.append(
+                {
+                    "env": env,
+                    "scorer": "official_l2",
+                    "scores": path(
+                        "scores",
+                        env=env,
+                        split=split,
+                        model=MODEL,
+                        scorer="official_l2",
+                    ),
+                    "anchors": path("anchors", env=env, split=split),
+                    "candidates": path("candidates", env=env, split=split),
+                    **model_files(w),
+                    "settings": score_settings(w),
+                }
+            )
+    return entries
+
+
+def reproducibility_inputs(wildcards):
+    keys = ("scores", "anchors", "candidates", "encoder", "predictor")
+    return entry_files(reproducibility_tables(wildcards), keys)

@@ -1,0 +1,162 @@
+# Input helpers and params of the tables stage's rules (tables.smk).
+
+
+def table_files(name):
+    """The CSV and TeX of one result table."""
+    return {"csv": path("table_csv", table=name), "tex": path("table_tex", table=name)}
+
+
+def pool_entries(envs, models, scorer="official_l2"):
+    """The test-split score table of each env x model with the pool files it is audited on."""
+    return [
+        {
+            "env": env,
+            "model": model,
+            "scores": path("scores", env=env, split="test", model=model, scorer=scorer),
+            **{
+                k: path(k, env=env, split="test")
+                for k in ("costs", "anchors", "candidates")
+            },
+        }
+        for env in envs
+        for model in models
+    ]
+
+
+def audited_files(entries):
+    """A table's inputs: its entries' files plus the leakage audit of each model it reads."""
+    keys = ("scores", "costs", "anchors", "candidates")
+    return entry_files(entries, keys) + leakage_files(entries)
+
+
+def undertraining_entries(wildcards):
+    """The main predictor and every sweep predictor of Push-T and MetaWorld, on the test split."""
+    training = config["scales"][SCALE]["training"]
+    sweep = [(training["predictor_epochs"], "local")]
+    sweep += [(e, f"local_ep{e}") for e in training["undertraining_epochs"]]
+    return [
+        {**entry, "epochs": epochs}
+        for env in VARIANT_ENVS
+        for epochs, model in sweep
+        for entry in pool_entries([env], [model])
+    ]
+
+
+def undertraining_inputs(wildcards):
+    entries = undertraining_entries(wildcards)
+    return entry_files(entries, ("scores", "costs")) + leakage_files(entries)
+
+
+def official_audits_entries(wildcards):
+    """Push-T and MetaWorld test pools scored by the configured model with the official L2."""
+    return pool_entries(("pusht", "metaworld"), [MODEL])
+
+
+def maze_mirage_entries(wildcards):
+    """PointMaze and Wall test pools scored by the configured model with the official L2."""
+    return pool_entries(("pointmaze", "wall"), [MODEL])
+
+
+def encoder_swap_entries(wildcards):
+    """Push-T and MetaWorld test pools scored by every local backbone variant."""
+    return [
+        {**entry, "backbone": variant, "label": BACKBONES[variant]}
+        for variant in ENCODER_OBJECTIVES
+        for entry in pool_entries(VARIANT_ENVS, [backbone_model(variant)])
+    ]
+
+
+def audited(entries_of):
+    """Input function: the audited files of a table's entries."""
+    return lambda wildcards: audited_files(entries_of(wildcards))
+
+
+def comparison_tables(wildcards=None):
+    """Our tables that the paper comparison reads, by the name the paper data file uses."""
+    names = ["official_audits", "maze_mirage", "repair", "topology_stress"]
+    if MODEL == "local":
+        names.append("vjepa_encoder_swap")
+    return {name: path("table_csv", table=name) for name in names}
+
+
+def topology_entries(wildcards):
+    return [
+        {
+            "env": env,
+            "scorer": scorer,
+            "scores": path(
+                "scores", env=env, split="test", model="diagnostic", scorer=scorer
+            ),
+            "costs": path("costs", env=env, split="test"),
+            "anchors": path("anchors", env=env, split="test"),
+        }
+        for env in TOPOLOGY_ENVS
+        for scorer in DIAGNOSTIC_SCORERS
+    ]
+
+
+def topology_inputs(wildcards):
+    keys = ("scores", "costs", "anchors")
+    return entry_files(topology_entries(wildcards), keys) + [
+        leakage_file("diagnostic", env) for env in TOPOLOGY_ENVS
+    ]
+
+
+def repair_entries(wildcards):
+    """Per probe domain: test costs, the probe's score tables and predicted terminals, and the
+    raw latent scorer's table."""
+    return [
+        {
+            "env": env,
+            "costs": path("costs", env=env, split="test"),
+            "terminals": path("terminals", env=env),
+            "latent": path(
+                "scores", env=env, split="test", model=MODEL, scorer="official_l2"
+            ),
+            **{n: probe_scores(env, n) for n in PROBE_SCORERS},
+        }
+        for env in config["probe"]["envs"]
+    ]
+
+
+def repair_inputs(wildcards):
+    keys = ("costs", "terminals", "latent", *PROBE_SCORERS)
+    envs = config["probe"]["envs"]
+    return entry_files(repair_entries(wildcards), keys) + [
+        leakage_file(model, env) for env in envs for model in ("probe", MODEL)
+    ]
+
+
+def budget_entries(wildcards):
+    """Per budget domain: test costs and the cached test score table of each audited scorer."""
+    where = {name: "probe" for name in PROBE_SCORERS}
+    return [
+        {
+            "env": env,
+            "costs": path("costs", env=env, split="test"),
+            "scores": {
+                s: path(
+                    "scores", env=env, split="test", model=where.get(s, MODEL), scorer=s
+                )
+                for s in config["budget"]["scorers"]
+            },
+        }
+        for env in config["budget"]["envs"]
+    ]
+
+
+def budget_inputs(wildcards):
+    entries = budget_entries(wildcards)
+    files = {e["costs"] for e in entries} | {
+        p for e in entries for p in e["scores"].values()
+    }
+    leak = [
+        leakage_file("probe" if s in PROBE_SCORERS else MODEL, e["env"])
+        for e in entries
+        for s in e["scores"]
+    ]
+    return sorted(files) + sorted(set(leak))
+
+
+def budget_settings(wildcards):
+    return {**config["budget"], **config["audits"], "seed": config["seed"]}
