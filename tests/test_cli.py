@@ -76,3 +76,63 @@ def test_audit_names_a_missing_column_and_a_missing_pool(tmp_path: Path, capsys)
     assert "has no column 'score'" in capsys.readouterr().err
     assert main([*base, "--env", "pusht"]) == 2
     assert "no stored pool for env 'pusht'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"", "not a readable parquet scores table"),
+        (b"anchor_id,cand_id,score\n0,0,1.0\n", "not a readable parquet scores table"),
+        (None, "no such file"),
+    ],
+)
+def test_audit_names_an_unreadable_or_missing_file(
+    tmp_path: Path, capsys, content: bytes | None, message: str
+) -> None:
+    _stored_pool(tmp_path / "results")
+    path = tmp_path / "s.parquet"
+    if content is not None:
+        path.write_bytes(content)
+    args = ["audit", "--scores", str(path), "--env", "wall", "--results", str(tmp_path / "results")]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and str(path) in err and message in err, err
+
+
+@pytest.mark.parametrize(
+    ("anchor_ids", "cand_ids", "score", "message"),
+    [
+        ([], [], [], "has no rows"),
+        ([0, 0, 0, 0], [0, 1, 2, 7], [0.0] * 4, "anchor 0 has no candidate cand_id 7"),
+        ([0, 0, 0], [0, 1, 2], [0.0, float("nan"), 1.0], "1 of 3 values .* anchor_id 0, cand_id 1"),
+        ([0, 0, 0], [0, 1, 2], [0.0, float("inf"), 1.0], "not finite"),
+    ],
+)
+def test_audit_refuses_empty_unknown_and_non_finite_scores(
+    tmp_path: Path, capsys, anchor_ids, cand_ids, score, message: str
+) -> None:
+    _stored_pool(tmp_path / "results")
+    path = tmp_path / "s.parquet"
+    schema = pa.schema(
+        [("anchor_id", pa.int64()), ("cand_id", pa.int64()), ("score", pa.float64())]
+    )
+    pq.write_table(
+        pa.table({"anchor_id": anchor_ids, "cand_id": cand_ids, "score": score}, schema=schema),
+        path,
+    )
+    args = ["audit", "--scores", str(path), "--env", "wall", "--results", str(tmp_path / "results")]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and re.search(message, err), err
+
+
+def test_a_constant_scorer_is_audited_as_a_random_pick(tmp_path: Path, capsys) -> None:
+    _stored_pool(tmp_path / "results")
+    scores = _scores(tmp_path / "c.parquet", [0, 0, 0, 1, 1, 1], [0, 1, 2] * 2, [0.0] * 6)
+    out = tmp_path / "c.csv"
+    args = ["audit", "--scores", scores, "--env", "wall", "--results", str(tmp_path / "results")]
+    assert main([*args, "--out", str(out)]) == 0
+    row = out.read_text().splitlines()
+    values = dict(zip(row[0].split(","), row[1].split(","), strict=True))
+    assert float(values["hit@1"]) == pytest.approx(1 / 3)  # not 1: ties count by expectation
+    assert float(values["mean_top1_regret"]) == pytest.approx(1.0)  # mean cost of a random pick

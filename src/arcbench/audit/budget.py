@@ -2,9 +2,10 @@
 
 A sampling planner with budget B only ever ranks B candidates. For each anchor we draw `draws`
 random B-subsets of its fixed pool (the same subsets for every scorer, so comparisons are
-paired), let each scorer pick its top choice within the subset (lowest score, ties by lowest
-cand_id, as `arcbench.audit.metrics`), and take the pick's regret against the best candidate of the
-whole pool: a larger budget can only help a scorer that ranks well.
+paired), let each scorer pick its top choice within the subset (lowest score; a tie at the top
+counts as the expectation over a uniformly random pick, as in `arcbench.audit.metrics`), and take
+the pick's regret against the best candidate of the whole pool: a larger budget can only help a
+scorer that ranks well.
 """
 
 from __future__ import annotations
@@ -21,6 +22,14 @@ from arcbench.formats import tables
 from arcbench.runtime import rng
 
 
+def _expected_pick_cost(score: np.ndarray, cost: np.ndarray, subsets: np.ndarray) -> np.ndarray:
+    """Per draw (a row of `subsets`, candidate indices), the mean cost of the candidates that tie
+    at the subset's lowest score: the expected cost of the pick under a random tie-break."""
+    sub = score[subsets]
+    top = sub == sub.min(axis=1, keepdims=True)
+    return (cost[subsets] * top).sum(axis=1) / top.sum(axis=1)
+
+
 def anchor_regrets(
     frame: pd.DataFrame, scorers: list[str], sizes: list[int], draws: int, rng: np.random.Generator
 ) -> pd.DataFrame:
@@ -31,18 +40,17 @@ def anchor_regrets(
         group = group.sort_values("cand_id")
         cost = group["true_cost"].to_numpy()
         n = len(cost)
-        ranks = {s: np.argsort(np.lexsort((np.arange(n), group[s].to_numpy()))) for s in scorers}
         for size in sizes:
             b = min(size, n)
             subsets = np.argsort(rng.random((draws, n)), axis=1)[:, :b]
             for scorer in scorers:
-                pick = subsets[np.arange(draws), ranks[scorer][subsets].argmin(axis=1)]
+                regret = _expected_pick_cost(group[scorer].to_numpy(), cost, subsets) - cost.min()
                 rows.append(
                     {
                         "anchor_id": anchor_id,
                         "budget": size,
                         "scorer": scorer,
-                        "regret": float((cost[pick] - cost.min()).mean()),
+                        "regret": float(regret.mean()),
                     }
                 )
     return pd.DataFrame(rows)

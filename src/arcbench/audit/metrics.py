@@ -1,24 +1,36 @@
 """Per-anchor rankability metrics of a scorer against executed true costs.
 
-Conventions (explicit, because ties are common: zero actions, identical expert replays):
-- lower score = preferred; the top-1 pick is the lowest score, ties broken by the lowest cand_id;
+Conventions (explicit, because ties are common: zero actions, identical expert replays, and a
+constant or collapsed scorer ties everything):
+- lower score = preferred; every score must be finite (a NaN or inf is refused, naming the
+  anchor and candidate: a NaN compares false with everything, so it would otherwise win or lose
+  silently);
+- ties in score are broken uniformly at random, and every top-k metric is its *expectation* over
+  that tie-break (computed exactly, never sampled). A tie can therefore never help a scorer: a
+  constant scorer over C candidates gets Hit@1 = (number of best) / C and the top-1 regret of a
+  uniformly random pick, whatever order the candidates are stored in;
 - the best candidates are all those attaining the minimum true cost (a tie is a shared best);
-- top-1 regret = cost(top-1) - min cost; an anchor is "wrong" when that regret is > 0;
-- Hit@k: some best candidate is among the k lowest scores (same tie-break);
-- reciprocal rank: 1 / (position of the first best candidate in score order);
+- top-1 regret = E[cost(top-1)] - min cost; "wrong" = P(the top-1 pick is not a best), so the
+  wrong rate over anchors is an expected rate (0 or 1 on an anchor without a tie at the top);
+- Hit@k: P(some best candidate is among the k lowest scores);
+- reciprocal rank: E[1 / (position of the first best candidate in score order)];
 - pairwise accuracy: over candidate pairs with different true costs, the fraction ordered the
   same way by score; a tied score counts one half;
 - Spearman(score, cost) per anchor (average ranks for ties; NaN when either is constant, and
   such anchors are counted, not dropped, by the summaries);
-- NDCG with graded relevance (max cost - cost) / (max - min) in score order, normalised by the
-  ideal (cost) order; 1 when every candidate costs the same;
+- NDCG with graded relevance (max cost - cost) / (max - min), expected over the tie-break (a
+  tied run contributes its mean relevance at each of its positions), normalised by the ideal
+  (cost) order; 1 when every candidate costs the same;
 - strong Mirage: the top-1 pick lies in the worse half by true cost (its cost rank, 0 = best,
-  >= C / 2) and its regret is in the top quartile of top-1 regrets of the same group (env,
-  split, case) - computed by `strong_mirage` over a whole group.
+  expected over a tie at the top, >= C / 2) and its regret is in the top quartile of top-1
+  regrets of the same group (env, split, case) - computed by `strong_mirage` over a whole group;
+- `top1_cand` (shown in figures and family counts) is the tied-top candidate with the lowest
+  cand_id: a display choice, which no metric reads.
 """
 
 from __future__ import annotations
 
+from math import comb
 from typing import Any
 
 import numpy as np
@@ -26,9 +38,13 @@ import pandas as pd
 import pyarrow as pa
 from scipy import stats as sstats
 
+from arcbench.formats.tables import check_finite
 
-def joined(scores: pa.Table, costs: pa.Table) -> pd.DataFrame:
-    """Scores and costs on (anchor_id, cand_id); every candidate must have both."""
+
+def joined(scores: pa.Table, costs: pa.Table, where: str = "score table") -> pd.DataFrame:
+    """Scores and costs on (anchor_id, cand_id); every candidate must have both, and every
+    score must be finite (`check_finite`)."""
+    check_finite(scores, where)
     left = scores.select(["anchor_id", "cand_id", "score"]).to_pandas()
     right = costs.select(["anchor_id", "cand_id", "true_cost", "useful"]).to_pandas()
     frame = left.merge(right, on=["anchor_id", "cand_id"], how="outer", indicator=True)
@@ -58,44 +74,86 @@ def pairwise_accuracy(score: np.ndarray, cost: np.ndarray) -> float:
     return agree / pairs if pairs else float("nan")
 
 
-def ndcg(cost_in_score_order: np.ndarray) -> float:
-    """NDCG of a score order, relevance (max - cost) / (max - min); 1 for constant costs."""
+def tie_runs(sorted_scores: np.ndarray) -> list[tuple[int, int]]:
+    """(start, end) of each run of equal values in an ascending score vector."""
+    edges = np.flatnonzero(np.diff(sorted_scores) != 0) + 1
+    starts = np.concatenate([[0], edges])
+    return list(zip(starts.tolist(), [*edges.tolist(), len(sorted_scores)], strict=True))
+
+
+def ndcg(cost_in_score_order: np.ndarray, runs: list[tuple[int, int]] | None = None) -> float:
+    """NDCG of a score order, relevance (max - cost) / (max - min); 1 for constant costs. With
+    the score's tie `runs`, each run's positions get its mean relevance (the expectation over a
+    uniformly random order within the run)."""
     span = cost_in_score_order.max() - cost_in_score_order.min()
     if span == 0:
         return 1.0
     rel = (cost_in_score_order.max() - cost_in_score_order) / span
+    ideal = np.sort(rel)[::-1]
+    for lo, hi in runs or []:
+        rel[lo:hi] = rel[lo:hi].mean()
     discount = 1.0 / np.log2(np.arange(2, rel.size + 2))
-    return float((rel * discount).sum() / (np.sort(rel)[::-1] * discount).sum())
+    return float((rel * discount).sum() / (ideal * discount).sum())
+
+
+def expected_hit(best: np.ndarray, runs: list[tuple[int, int]], k: int) -> float:
+    """P(some best candidate is among the first k) when each tie run is randomly ordered;
+    `best` flags the best candidates in score order."""
+    miss = 1.0
+    for lo, hi in runs:
+        if lo >= k:
+            break
+        size, n_best, taken = hi - lo, int(best[lo:hi].sum()), min(k - lo, hi - lo)
+        miss *= comb(size - n_best, taken) / comb(size, taken)
+    return 1.0 - miss
+
+
+def expected_rr(best: np.ndarray, runs: list[tuple[int, int]]) -> float:
+    """E[1 / position of the first best] when each tie run is randomly ordered: within the
+    first run holding b of its g candidates as best, the first best is at offset j with
+    probability C(g - j, b - 1) / C(g, b)."""
+    for lo, hi in runs:
+        size, n_best = hi - lo, int(best[lo:hi].sum())
+        if n_best:
+            return sum(
+                comb(size - j, n_best - 1) / comb(size, n_best) / (lo + j)
+                for j in range(1, size - n_best + 2)
+            )
+    return 0.0
 
 
 def per_anchor(frame: pd.DataFrame, ks: tuple[int, ...] = (1, 3)) -> pd.DataFrame:
     """One row per anchor: useful, top1_regret, wrong, hit@k, rr, pairwise_acc, spearman,
-    ndcg, the top-1 pick (`top1_cand`) and its cost rank (for `strong_mirage`)."""
+    ndcg (each an expectation over a random tie-break, see the module docstring), the displayed
+    top-1 pick (`top1_cand`) and its expected cost rank (for `strong_mirage`)."""
     rows = []
     for anchor_id, group in frame.groupby("anchor_id", sort=True):
         score_all, cost_all = group["score"].to_numpy(), group["true_cost"].to_numpy()
         order = np.lexsort((group["cand_id"].to_numpy(), score_all))
-        cost = cost_all[order]
+        cost, runs = cost_all[order], tie_runs(score_all[order])
         best = cost.min()
-        regret = float(cost[0] - best)
+        is_best = cost == best
+        top = slice(*runs[0])
+        regret = float(cost[top].mean() - best)
         constant = np.ptp(score_all) == 0 or np.ptp(cost_all) == 0
+        better = (cost_all[None, :] < cost[top][:, None]).sum(axis=1)  # strictly better, per tie
         row = {
             "anchor_id": anchor_id,
             "useful": bool(group["useful"].iloc[0]),
             "n_candidates": len(cost),
             "top1_cand": int(group["cand_id"].to_numpy()[order[0]]),
             "top1_regret": regret,
-            "wrong": regret > 0,
-            "rr": 1.0 / (1 + int(np.flatnonzero(cost == best)[0])),
+            "wrong": float((~is_best[top]).mean()),
+            "rr": expected_rr(is_best, runs),
             "pairwise_acc": pairwise_accuracy(score_all, cost_all),
             "spearman": float("nan")
             if constant
             else float(sstats.spearmanr(score_all, cost_all).statistic),
-            "ndcg": ndcg(cost),
-            "top1_cost_rank": int((cost_all < cost[0]).sum()),  # candidates strictly better
+            "ndcg": ndcg(cost, runs),
+            "top1_cost_rank": float(better.mean()),
         }
         for k in ks:
-            row[f"hit@{k}"] = bool((cost[:k] == best).any())
+            row[f"hit@{k}"] = expected_hit(is_best, runs, k)
         rows.append(row)
     return pd.DataFrame(rows)
 

@@ -86,7 +86,7 @@ def user_scores(path: str, costs: pa.Table) -> tuple[pa.Table, pa.Table]:
     """A user's score table checked against a pool: the declared columns, known anchors, and
     every candidate of each scored anchor (errors name the file, column, anchor or candidate).
     Returns the scores and the costs of the scored anchors."""
-    scores = tables.read("scores", path)
+    scores = tables.read("scores", path)  # refuses NaN and inf scores, naming the first
     pool = costs.select(["anchor_id", "cand_id"]).to_pandas()
     given = scores.select(["anchor_id", "cand_id"]).to_pandas()
     unknown = sorted(set(given["anchor_id"]) - set(pool["anchor_id"]))
@@ -94,6 +94,18 @@ def user_scores(path: str, costs: pa.Table) -> tuple[pa.Table, pa.Table]:
         raise ArcbenchError(
             f"{path}: anchor_id {unknown[:5]} not in the pool ({len(unknown)} unknown); "
             f"the pool has anchor_id {int(pool['anchor_id'].min())}..{int(pool['anchor_id'].max())}"
+        )
+    if given.empty:
+        raise ArcbenchError(f"{path}: the score table has no rows (expected one per candidate)")
+    merged = given.merge(pool, how="left", indicator=True)
+    strange = merged[
+        (merged["_merge"] == "left_only") & merged["anchor_id"].isin(pool["anchor_id"])
+    ]
+    if len(strange):
+        first = strange.iloc[0]
+        raise ArcbenchError(
+            f"{path}: anchor {int(first['anchor_id'])} has no candidate cand_id "
+            f"{int(first['cand_id'])} in the pool ({len(strange)} unknown candidates)"
         )
     if given.duplicated().any():
         dup = given[given.duplicated()].iloc[0].to_dict()

@@ -88,8 +88,33 @@ SCHEMAS = {
 }
 
 
+# kind -> float columns that must hold finite values (a NaN compares false with everything, so a
+# ranking metric would silently reward or punish it)
+FINITE = {"scores": ("score",), "alternatives": ("score",)}
+
+
 class SchemaMismatch(ArcbenchError):
     """A table file whose columns or types differ from the declared schema."""
+
+
+class NonFiniteScores(ArcbenchError):
+    """A score table holds NaN or inf; the message counts them and names the first."""
+
+
+def check_finite(table: pa.Table, where: str, columns: Sequence[str] = ("score",)) -> None:
+    """Refuse a table with any non-finite value in `columns`, naming how many and the first
+    (anchor_id, cand_id); `where` names the file or job the values came from."""
+    for name in columns:
+        values = table.column(name).to_numpy(zero_copy_only=False).astype(float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if len(bad):
+            first = int(bad[0])
+            anchor, cand = (table.column(k)[first].as_py() for k in ("anchor_id", "cand_id"))
+            raise NonFiniteScores(
+                f"{where}: {len(bad)} of {len(values)} values of '{name}' are not finite (NaN "
+                f"or inf); the first is anchor_id {anchor}, cand_id {cand} ({values[first]}); "
+                "every score must be a finite float"
+            )
 
 
 def to_bytes(
@@ -104,6 +129,7 @@ def to_bytes(
             values = [np.asarray(v, dtype=np.float64).ravel().tolist() for v in values]
         arrays.append(pa.array(values, type=field.type))
     table = pa.Table.from_arrays(arrays, schema=schema)
+    check_finite(table, f"{kind} table being written", FINITE.get(kind, ()))
     table = table.sort_by([(k, "ascending") for k in SORT_KEYS[kind]])
     if metadata:
         table = table.replace_schema_metadata({k: str(v) for k, v in sorted(metadata.items())})
@@ -113,8 +139,14 @@ def to_bytes(
 
 
 def read(kind: str, path: str | Path) -> pa.Table:
-    """Read a table and check it against its declared schema."""
-    table = pq.read_table(path)
+    """Read a table and check it against its declared schema (and that its scores are finite);
+    a missing, empty or non-parquet file is an error naming the file."""
+    if not Path(path).is_file():
+        raise SchemaMismatch(f"{path}: no such file (expected a parquet {kind} table)")
+    try:
+        table = pq.read_table(path)
+    except (pa.ArrowException, OSError) as err:
+        raise SchemaMismatch(f"{path}: not a readable parquet {kind} table ({err})") from err
     schema = SCHEMAS[kind]
     for field in schema:
         if field.name not in table.column_names:
@@ -126,6 +158,7 @@ def read(kind: str, path: str | Path) -> pa.Table:
             raise SchemaMismatch(
                 f"{path}: column '{field.name}' has type {actual}, expected {field.type}"
             )
+    check_finite(table, str(path), FINITE.get(kind, ()))
     return table
 
 

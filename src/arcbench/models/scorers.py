@@ -139,14 +139,17 @@ def score_table(
     candidates: pa.Table, scores: np.ndarray, scorer: Scorer, model: dict[str, str]
 ) -> bytes:
     """Long-format score table (anchor_id, cand_id, score) with the scorer's class and the model's
-    source in the schema metadata."""
+    source in the schema metadata. A non-finite score is refused here, where scores are made, so
+    no NaN ever reaches a stored table (`arcbench.audit.metrics.check_finite`)."""
+    columns = {
+        "anchor_id": candidates.column("anchor_id").to_numpy(),
+        "cand_id": candidates.column("cand_id").to_numpy(),
+        "score": scores,
+    }
+    tables.check_finite(pa.table(columns), f"scorer {scorer.name} of model {model.get('name')}")
     return tables.to_bytes(
         "scores",
-        {
-            "anchor_id": candidates.column("anchor_id").to_numpy(),
-            "cand_id": candidates.column("cand_id").to_numpy(),
-            "score": scores,
-        },
+        columns,
         metadata={
             "scorer": scorer.name,
             "scorer_class": scorer.klass,

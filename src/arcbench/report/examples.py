@@ -49,7 +49,7 @@ def representative_anchor(per: pd.DataFrame) -> pd.Series:
     useful = per[per["useful"]]
     if useful.empty:
         raise ArcbenchError("no useful anchor (every candidate costs the same): nothing to show")
-    wrong = useful[useful["wrong"]]
+    wrong = useful[useful["wrong"] > 0]
     pool = (wrong if len(wrong) else useful).sort_values(
         ["top1_regret", "anchor_id"], kind="stable"
     )
