@@ -54,3 +54,23 @@ def test_bad_checkpoint_entry(config: dict) -> None:
     assert "key 'checkpoints.jepa_wm_wall.sha256': expected a string matching" in message
     assert "key 'checkpoints.jepa_wm_pusht.url'" in message
     assert "key 'checkpoints.dinov2_vits14': missing required key(s) ['sha256']" in message
+
+
+def test_command_line_strings_are_parsed_where_numbers_are_expected(config: dict) -> None:
+    """`--config "fetch={'retries':1}"` reaches us as {'retries': '1'}."""
+    config["fetch"]["retries"] = "1"
+    config["fetch"]["backoff_s"] = "0.25"
+    config["allow_unpinned"] = "true"
+    validate(config, SCHEMA)
+    assert config["fetch"] == {**config["fetch"], "retries": 1, "backoff_s": 0.25}
+    assert config["allow_unpinned"] is True
+    config["fetch"]["retries"] = "one"  # not a number: still reported, by key
+    assert "key 'fetch.retries': expected type integer, got 'one'" in _errors(config)
+
+
+def test_missing_and_mistyped_top_level_keys_are_named(config: dict) -> None:
+    del config["scale"]
+    config["locks"] = 7
+    errors = _errors(config)
+    assert "missing required key(s) ['scale']" in errors
+    assert "key 'locks': expected type string, got 7" in errors

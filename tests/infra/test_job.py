@@ -92,3 +92,31 @@ def test_write_json_is_sorted_indented_and_declared(
     assert j.store.read_bytes(sha) == Path("a.json").read_bytes()
     with pytest.raises(ArcbenchError, match="not a declared output"):
         j.write_json("other.json", {})
+
+
+def test_a_failed_traced_job_leaves_no_trace_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The strace output of a job that fails is removed like its outputs (it used to stay in
+    the temp dir)."""
+    monkeypatch.chdir(tmp_path)
+    Path("in.txt").write_text("x")
+    trace = tmp_path / "arcbench-job.strace"
+    trace.write_text("12 openat(...)\n")
+    monkeypatch.setenv("ARCBENCH_TRACE", str(trace))  # as if re-executed under strace
+    with pytest.raises(RuntimeError), job(_smk(tmp_path)):
+        raise RuntimeError("the body failed")
+    assert not trace.exists()
+
+
+def test_numerics_use_the_configured_threads_not_the_cores_given(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("in.txt").write_text("x")
+    smk = _smk(tmp_path)
+    smk.params = _Named(code="abc", threads=2)  # config threads 2; Snakemake gave 1 core
+    with job(smk) as j:
+        j.write_bytes("results/out.bin", b"x")
+        assert j.threads == 2
+    assert "2 threads (config) on 1 core(s)" in Path("logs/demo.log").read_text()

@@ -237,6 +237,24 @@ def test_bad_config_stops_before_any_job(tmp_path: Path) -> None:
     assert "unknown key(s) ['treads']" in output
 
 
+def test_config_is_validated_before_any_key_is_read(tmp_path: Path) -> None:
+    """A missing `scale` or a `locks: 7` is a named config error, not a KeyError from the rules;
+    nested `--config` values (strings to Snakemake) are parsed where numbers are expected."""
+    repo = copy_repo(tmp_path / "repo")
+    config = (repo / "config.yaml").read_text()
+    (repo / "config.yaml").write_text(config.replace("scale: default\n", "", 1))
+    wf = Workflow(repo=repo, workdir=tmp_path / "work")
+    wf.workdir.mkdir()
+    proc = wf.snakemake("-n", "--config", "locks=7", check=False)
+    output = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "KeyError" not in output and "TypeError" not in output
+    assert "missing required key(s) ['scale']" in output
+    assert "key 'locks': expected type string, got 7" in output
+    ok = Workflow(repo=REPO, workdir=tmp_path / "ok", overlay={"scale": "smoke"})
+    ok.workdir.mkdir()
+    ok.snakemake("-n", "--config", "fetch={'retries':1,'backoff_s':0.5,'timeout_s':60}")
+
+
 def test_checkpoint_with_wrong_hash_leaves_nothing(tmp_path: Path) -> None:
     source, sha = make_checkpoint_source(tmp_path / "upstream")
     wrong = "1" * 64
@@ -316,27 +334,31 @@ def test_changed_test_split_fails_against_its_lock(tmp_path: Path) -> None:
     assert not (wf.workdir / "results/candidates/wall/test/anchors.parquet").exists()
 
 
-def test_rebuild_gives_byte_identical_artifacts(smoke: Workflow, tmp_path: Path) -> None:
-    """Same config and seed in a fresh working directory: the same bytes."""
+def test_rebuild_on_one_core_gives_byte_identical_artifacts(
+    smoke: Workflow, tmp_path: Path
+) -> None:
+    """Same config and seed in a fresh working directory, under `--cores 1` where the smoke build
+    had 2: every file the rebuild writes under results/ has the smoke build's bytes - pools and
+    costs, datasets, models (trained on the config's 2 threads, not Snakemake's 1 core), scores
+    and the leakage audit (no run-record hashes or times in it). Run records may differ."""
     targets = [
         "results/candidates/wall/test/costs.parquet",
         "results/candidates/pusht/test/costs.parquet",
         "results/candidates/metaworld/test/costs.parquet",
         "results/datasets/pointmaze/data.npz",
-        "results/models/wall/dinov2/predictor.pth",
-        "results/scores/wall/test/local/official_l2.parquet",
+        "results/audits/leakage/local/wall.json",
     ]
     wf = Workflow(repo=smoke.repo, workdir=tmp_path / "again", overlay=smoke.overlay)
     wf.workdir.mkdir()
-    wf.snakemake(*targets)
-    produced = {
-        *targets,
-        *(
-            t.replace("costs", n)
-            for t in targets
-            if "costs" in t
-            for n in ("anchors", "candidates")
-        ),
-    }
-    for path in sorted(produced):
-        assert sha256_file(wf.workdir / path) == sha256_file(smoke.workdir / path), path
+    wf.snakemake(*targets, "--cores", "1")
+    produced = sorted(
+        p.relative_to(wf.workdir).as_posix()
+        for p in (wf.workdir / "results").rglob("*")
+        if p.is_file()
+    )
+    assert {*targets, "results/models/wall/dinov2/predictor.pth"} <= set(produced)
+    assert "results/scores/wall/test/local/official_l2.parquet" in produced
+    differ = [f for f in produced if sha256_file(wf.workdir / f) != sha256_file(smoke.workdir / f)]
+    assert differ == []
+    log = (wf.workdir / "logs/train_encoder/wall/dinov2.log").read_text()
+    assert "2 threads (config) on 1 core(s)" in log

@@ -18,6 +18,7 @@ rule candidate_pool:
         "../envs/arcbench.yaml"
     threads: config["threads"]["candidates"]
     params:
+        threads=config["threads"]["candidates"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("candidate_pool.py"),
         spec=pool_spec,
         seed=config["seed"],
@@ -41,6 +42,7 @@ rule candidate_costs:
         "../envs/arcbench.yaml"
     threads: config["threads"]["costs"]
     params:
+        threads=config["threads"]["costs"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("candidate_costs.py"),
         env_settings=env_settings,
         tau=useful_tau,

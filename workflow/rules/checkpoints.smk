@@ -19,6 +19,7 @@ rule fetch_checkpoint:
         "../envs/arcbench.yaml"
     threads: config["threads"]["fetch"]
     params:
+        threads=config["threads"]["fetch"],  # the numerics' thread count, whatever --cores
         code=fingerprint("fetch_checkpoint.py"),
         entry=checkpoint_entry,
     script:

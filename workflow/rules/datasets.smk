@@ -17,6 +17,7 @@ rule dataset:
         "../envs/arcbench.yaml"
     threads: config["threads"]["datasets"]
     params:
+        threads=config["threads"]["datasets"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("dataset.py"),
         spec=dataset_spec,
         seed=config["seed"],

@@ -19,6 +19,7 @@ rule train_encoder:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]
     params:
+        threads=config["threads"]["train"],  # the numerics' thread count, whatever --cores
         code=fingerprint("train_encoder.py"),
         settings=encoder_settings,
     script:
@@ -40,6 +41,7 @@ rule train_predictor:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]
     params:
+        threads=config["threads"]["train"],  # the numerics' thread count, whatever --cores
         code=fingerprint("train_predictor.py"),
         settings=predictor_settings,
     script:

@@ -20,6 +20,7 @@ rule probe_features:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
     params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("probe_features.py"),
         settings=probe_score_settings,
         env_settings=env_settings,
@@ -41,6 +42,7 @@ rule probe_select:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
     params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=fingerprint("probe_select.py"),
         probe=probe_settings,
         seed=config["seed"],
@@ -66,6 +68,7 @@ rule probe_evaluate:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
     params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=fingerprint("probe_evaluate.py"),
         probe=probe_settings,
         trace=True,
@@ -102,6 +105,7 @@ rule probe_reruns:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
     params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=fingerprint("probe_reruns.py"),
         entries=probe_rerun_entries,
         probe=config["probe"],

@@ -21,6 +21,7 @@ rule score:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
     params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("score.py"),
         settings=score_settings,
         env_settings=env_settings,
@@ -43,6 +44,7 @@ rule reproducibility:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
     params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=fingerprint("reproducibility.py"),
         tables=reproducibility_tables,
         env_settings=env_settings,

@@ -34,7 +34,7 @@ with job(snakemake) as j:
         tables.read("costs", snakemake.input.train_costs),
         test,
         chosen["seed"],
-        snakemake.threads,
+        j.threads,
     )
     for name, table in score_tables(test.candidates, out, chosen["selection_sha256"]).items():
         j.write_bytes(snakemake.output[name], table)

@@ -10,6 +10,6 @@ with job(snakemake) as j:
         row
         for entry in p.entries
         for seed in p.seeds
-        for row in rerun_rows(entry, p.probe, seed, p.locked_seed, snakemake.threads)
+        for row in rerun_rows(entry, p.probe, seed, p.locked_seed, j.threads)
     ]
     j.write_json(snakemake.output[0], rerun_summary(rows))

@@ -17,7 +17,7 @@ with job(snakemake) as j:
         load(snakemake.input, "val"),
         tables.read("costs", snakemake.input.val_costs),
         snakemake.params.seed,
-        snakemake.threads,
+        j.threads,
     )
     for kind, rows in result["validation"].items():
         for row in rows:

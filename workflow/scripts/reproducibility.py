@@ -10,7 +10,7 @@ from arcbench.models.world_model import load_world_model
 from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
-    configure_torch(snakemake.threads, snakemake.params.device)
+    configure_torch(j.threads, snakemake.params.device)
     report = []
     for entry in snakemake.params.tables:
         settings = entry["settings"]

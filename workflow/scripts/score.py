@@ -13,7 +13,7 @@ from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
     settings = snakemake.params.settings
-    configure_torch(snakemake.threads, settings["device"])
+    configure_torch(j.threads, settings["device"])
     anchors = tables.read("anchors", snakemake.input.anchors)
     candidates = tables.read("candidates", snakemake.input.candidates)
     model = load_world_model(

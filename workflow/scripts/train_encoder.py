@@ -10,7 +10,7 @@ from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
     settings = snakemake.params.settings
-    configure_torch(snakemake.threads, settings["device"])
+    configure_torch(j.threads, settings["device"])
     images = np.load(snakemake.input.data)["images"]  # [trajectories, frames, H, W, 3]
     desc = f"encoder steps ({settings['objective']})"
     with tqdm(total=encoder_steps(settings), desc=desc, mininterval=5.0) as bar:

@@ -14,7 +14,7 @@ from arcbench.runtime import configure_torch
 
 with job(snakemake) as j:
     settings = snakemake.params.settings
-    configure_torch(snakemake.threads, settings["device"])
+    configure_torch(j.threads, settings["device"])
     data = dict(np.load(snakemake.input.data))
     stats = json.loads(Path(snakemake.input.stats).read_text())
     total = predictor_steps(data, settings)

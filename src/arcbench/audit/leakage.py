@@ -51,10 +51,9 @@ def job_name(record: dict[str, Any]) -> str:
     return f"{record['rule']}[{wildcards}]"
 
 
-def _violation(record: dict[str, Any], rec_sha: str, check: str, entry: dict[str, Any]) -> dict:
+def _violation(record: dict[str, Any], check: str, entry: dict[str, Any]) -> dict:
     return {
         "job": job_name(record),
-        "record": rec_sha,
         "check": check,
         "file": entry["path"],
         "artifact": entry.get("artifact", entry["path"]),
@@ -77,7 +76,10 @@ def _forbidden(allowed: frozenset[str], entry: dict[str, Any]) -> bool:
 
 
 def audit(audited: Iterable[Audited]) -> dict[str, Any]:
-    """The audit report; `report["leaks"]` lists every violation (empty when clean)."""
+    """The audit report; `report["leaks"]` lists every violation (empty when clean).
+
+    Jobs are named by rule and wildcards, never by their run record's hash: a record carries
+    its start and end times, and the report must have the same bytes on every rebuild."""
     jobs: dict[str, dict[str, Any]] = {}
     leaks: list[dict[str, Any]] = []
     diagnostic: set[str] = set()
@@ -107,16 +109,11 @@ def audit(audited: Iterable[Audited]) -> dict[str, Any]:
             )
         allowed = COSTS_ALLOWED[rule]
         declared = [{"path": i["path"], **role_of(i["path"]).as_dict()} for i in record["inputs"]]
-        leaks += [
-            _violation(record, rec_sha, "static", e) for e in declared if _forbidden(allowed, e)
-        ]
+        leaks += [_violation(record, "static", e) for e in declared if _forbidden(allowed, e)]
         opened = record["opened"]
-        leaks += [
-            _violation(record, rec_sha, "dynamic", e) for e in opened if _forbidden(allowed, e)
-        ]
+        leaks += [_violation(record, "dynamic", e) for e in opened if _forbidden(allowed, e)]
         jobs[rec_sha] = {
             "job": job_name(record),
-            "record": rec_sha,
             "costs_allowed_splits": sorted(allowed),
             "artifacts": [item.artifact],
             "declared_inputs": declared,

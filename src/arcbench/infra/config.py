@@ -6,6 +6,7 @@ who mistyped a key wants every problem at once, each as `key: expected ..., got 
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import Any
 
@@ -40,9 +41,44 @@ def load_config(paths: list[str | Path], schema_path: str | Path) -> dict[str, A
     return config
 
 
+_SCALARS = {"integer": int, "number": (int, float), "boolean": bool}
+
+
+def _types(schema: dict[str, Any]) -> set[str]:
+    declared = schema.get("type", [])
+    return {declared} if isinstance(declared, str) else set(declared)
+
+
+def coerce_strings(config: Any, schema: dict[str, Any]) -> Any:
+    """Parse string values where the schema expects a number or boolean, in place.
+
+    `snakemake --config "fetch={'retries':1}"` hands nested values over as strings ('1');
+    a string that reads (as YAML) as the expected type is taken as that value, anything else
+    is left for validation to report."""
+    if isinstance(config, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        for key, value in config.items():
+            sub = props.get(key, extra if isinstance(extra, dict) else {})
+            config[key] = coerce_strings(value, sub)
+        return config
+    wanted = _types(schema) & set(_SCALARS)
+    if isinstance(config, str) and wanted and "string" not in _types(schema):
+        with contextlib.suppress(yaml.YAMLError):
+            parsed = yaml.safe_load(config)
+            if any(isinstance(parsed, _SCALARS[t]) for t in wanted) and (
+                isinstance(parsed, bool) == ("boolean" in wanted)
+            ):
+                return parsed
+    return config
+
+
 def validate(config: dict[str, Any], schema_path: str | Path, source: str = "config") -> None:
-    """Raise `ConfigError` listing every violation of the schema, or return None."""
+    """Raise `ConfigError` listing every violation of the schema, or return None. String
+    values given on the command line are first parsed where a number or boolean is expected
+    (`coerce_strings`, which updates `config`)."""
     schema = load_yaml(schema_path)
+    coerce_strings(config, schema)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(
         validator.iter_errors(config), key=lambda e: (list(map(str, e.absolute_path)), e.validator)

@@ -48,7 +48,12 @@ class Job:
 
     @classmethod
     def from_snakemake(cls, smk: Any) -> Job:
-        """Read rule, wildcards, files, params and threads off Snakemake's `snakemake` object."""
+        """Read rule, wildcards, files, params and threads off Snakemake's `snakemake` object.
+
+        The thread count that numerics run on is the rule's `params.threads` (the config's),
+        not `smk.threads`: Snakemake scales that down under a smaller `--cores`, and float
+        reductions split over fewer threads give other bytes. A rule without the param uses
+        Snakemake's count (rules whose results do not depend on threads)."""
         params = {name: value for name, value in smk.params.items()}
         return cls(
             rule=smk.rule,
@@ -56,7 +61,7 @@ class Job:
             inputs=[str(p) for p in smk.input],
             outputs=[str(p) for p in smk.output],
             params=params,
-            threads=int(smk.threads),
+            threads=int(params.get("threads", smk.threads)),
             store=Store(resolve_root(smk.config.get("store"))),
             log=str(smk.log[0]) if len(smk.log) else None,
         )
@@ -153,21 +158,32 @@ def job(smk: Any) -> Iterator[Job]:
     current = Job.from_snakemake(smk)
     if current.params.get("trace"):
         tracing.ensure_traced()  # re-executes this process under strace; returns once traced
-    configure_threads(current.threads)
     trace = tracing.active()
-    with capture_log(current.log), current.store.shared():
-        if trace is not None and current.threads > 1:
-            print(
-                f"note: traced job on {current.threads} threads; see arcbench.infra.tracing (cost)"
-            )
-        try:
-            yield current
-            if trace is not None:
-                current.extra["opened"] = current.opened(trace)
-                trace.unlink()
-            current.finish()
-        except BaseException:
-            for out in current.outputs:
-                with contextlib.suppress(FileNotFoundError):
-                    os.unlink(out)
-            raise
+    try:
+        configure_threads(current.threads)
+        with capture_log(current.log), current.store.shared():
+            _note_threads(current, smk, trace)
+            try:
+                yield current
+                if trace is not None:
+                    current.extra["opened"] = current.opened(trace)
+                current.finish()
+            except BaseException:
+                for out in current.outputs:
+                    with contextlib.suppress(FileNotFoundError):
+                        os.unlink(out)
+                raise
+    finally:
+        if trace is not None:  # on every exit path: a failed job leaves no trace file behind
+            trace.unlink(missing_ok=True)
+
+
+def _note_threads(current: Job, smk: Any, trace: Path | None) -> None:
+    """Say in the log when the job computes on more threads than Snakemake gave it (`--cores`
+    below the config's count: the numerics follow the config, the job runs oversubscribed) and
+    when a traced job runs threaded (see arcbench.infra.tracing: ptrace slows thread pools)."""
+    given = int(smk.threads)
+    if given < current.threads:
+        print(f"note: {current.threads} threads (config) on {given} core(s) given by Snakemake")
+    if trace is not None and current.threads > 1:
+        print(f"note: traced job on {current.threads} threads; see arcbench.infra.tracing (cost)")
