@@ -19,6 +19,7 @@ from arcbench.infra.gc import gc
 from arcbench.infra.lineage import format_dot, format_tree, lineage
 from arcbench.infra.records import Records
 from arcbench.infra.store import Store, resolve_root
+from arcbench.infra.verify import verify_live
 
 
 def _store(args: argparse.Namespace) -> Store:
@@ -40,10 +41,20 @@ def cmd_put(args: argparse.Namespace) -> int:
 
 def cmd_verify(args: argparse.Namespace) -> int:
     store = _store(args)
-    report = store.verify()
-    for name, actual, moved in report.corrupt:
+    report = verify_live(store)
+    for name, actual, moved in report.objects.corrupt:
         print(f"CORRUPT {name}: bytes hash to {actual}; moved to {moved}", file=sys.stderr)
-    print(f"checked {report.checked} object(s) in {store.root}: {len(report.corrupt)} corrupt")
+    for path in report.restored:
+        print(f"RESTORED {path}: its store object was gone; re-put from the intact results file")
+    for path in report.missing:
+        print(f"MISSING {path}: no intact copy in the store or results/", file=sys.stderr)
+    for path, aside in report.moved:
+        print(f"MOVED {path} -> {aside}: the next workflow run rebuilds it", file=sys.stderr)
+    print(
+        f"checked {report.objects.checked} object(s) in {store.root}: "
+        f"{len(report.objects.corrupt)} corrupt, {len(report.restored)} restored, "
+        f"{len(report.missing)} missing"
+    )
     return 0 if report.ok else 1
 
 

@@ -69,3 +69,19 @@ def test_unconfigured_pool_is_named() -> None:
     config["scale"] = "smoke"
     with pytest.raises(ConfigError, match=r"scales.smoke.pools.pusht.train"):
         spec_from_config(config, "pusht", "train")
+
+
+@pytest.mark.parametrize("env", ["pusht", "metaworld", "umaze", "fourrooms"])
+def test_candidate_ids_carry_no_family(env: str) -> None:
+    """Ids are a per-anchor permutation from the anchor's own stream: the first family (the
+    expert or goal-segment replay, often the best candidate) is not always cand_id 0, and a
+    lowest-id tie-break could no longer favour it."""
+    spec = _spec(env, anchors=12)
+    _, cands_bytes = make_pool(spec, 0, env_settings(CONFIG))
+    cands = pq.read_table(io.BytesIO(cands_bytes)).to_pandas()
+    first_family = spec.families[0][0]
+    positions = []
+    for _, group in cands.groupby("anchor_id"):
+        assert sorted(group["cand_id"]) == list(range(len(group)))  # a permutation
+        positions += group.loc[group["family"] == first_family, "cand_id"].tolist()
+    assert len(set(positions)) > len(positions) // 3, positions  # spread, not pinned at 0

@@ -38,6 +38,18 @@ def test_prov_json_lists_inputs_with_hashes_matching_the_files(smoke: Workflow) 
     assert sha256_file(smoke.workdir / CHECKPOINT) == source["sha256"]
 
 
+def test_the_best_candidate_id_is_spread_over_the_pool(smoke: Workflow) -> None:
+    """No id carries the answer: across each env's test pool the best candidate sits at many
+    different ids (it sat at cand_id 0 on every Push-T and MetaWorld anchor before ids were
+    shuffled)."""
+    import pandas as pd
+
+    for env in ("pusht", "metaworld", "umaze", "fourrooms"):
+        costs = pd.read_parquet(smoke.workdir / f"results/candidates/{env}/test/costs.parquet")
+        best = costs.loc[costs.groupby("anchor_id")["true_cost"].idxmin(), "cand_id"]
+        assert best.nunique() > 1 and (best == 0).mean() < 0.5, (env, best.tolist())
+
+
 def test_prov_text_and_dot(smoke: Workflow) -> None:
     text = smoke.arcbench("prov", CHECKPOINT)
     assert text.returncode == 0 and "rule fetch_checkpoint [name=local_test]" in text.stdout
@@ -69,6 +81,40 @@ def test_store_of_the_smoke_build_verifies(smoke: Workflow) -> None:
         .stdout.strip()
         .endswith("would remove 0 object(s) (dry run; pass --yes to delete)")
     )
+
+
+def test_verify_remembers_what_it_quarantined(tmp_path: Path) -> None:
+    """A corrupt object of a live result is quarantined and restored from the intact results
+    file; when the results file is bad too, verify says MISSING (exit 1), moves the file aside,
+    and the next run rebuilds it with the same bytes."""
+    wf = Workflow(repo=REPO, workdir=tmp_path / "work", overlay={"scale": "smoke"})
+    wf.workdir.mkdir()
+    target = "results/candidates/wall/test/anchors.parquet"
+    wf.snakemake(target)
+    result = wf.workdir / target
+    original = sha256_file(result)
+    obj = wf.store / "objects" / "sha256" / original[:2] / original
+
+    def corrupt(path: Path) -> None:
+        path.chmod(0o644)
+        path.write_bytes(b"bit rot")
+
+    corrupt(obj)
+    first = wf.arcbench("store", "verify")
+    assert first.returncode == 1 and f"CORRUPT {original}" in first.stderr
+    assert f"RESTORED {target}" in first.stdout
+    again = wf.arcbench("store", "verify")
+    assert again.returncode == 0 and "0 corrupt, 0 restored, 0 missing" in again.stdout
+
+    corrupt(obj)
+    corrupt(result)
+    bad = wf.arcbench("store", "verify")
+    assert bad.returncode == 1 and f"MISSING {target}" in bad.stderr and not result.exists()
+    assert wf.arcbench("store", "verify").returncode == 1  # still missing: not forgotten
+    assert scheduled_jobs(wf.snakemake("-n", target).stdout) == {"candidate_pool": 1}
+    wf.snakemake(target)
+    assert sha256_file(result) == original
+    assert wf.arcbench("store", "verify").returncode == 0
 
 
 def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:

@@ -107,15 +107,21 @@ def build_pool(
             )
             anchors.append((pool_seed, anchor_id, anchor))
             cand_rng = runtime.rng(root_seed, spec.env, spec.split, pool_seed, "candidates", i)
-            k = 0
-            for name, count in spec.families:
-                block = families[name](env, anchor, cand_rng, count, spec.horizon)
+            blocks = [
+                (name, families[name](env, anchor, cand_rng, count, spec.horizon))
+                for name, count in spec.families
+            ]
+            n = sum(len(block) for _, block in blocks)
+            # ids in a random order from the anchor's own stream: an id says nothing of the
+            # family or the cost (the expert replay is no longer always cand_id 0)
+            order = runtime.rng(root_seed, spec.env, spec.split, pool_seed, "order", i)
+            ids = iter(order.permutation(n).tolist())
+            for name, block in blocks:
                 for row in block:
                     cand_anchor.append(anchor_id)
-                    cand_id.append(k)
+                    cand_id.append(next(ids))
                     fam.append(name)
                     actions.append(row)
-                    k += 1
             if progress is not None:
                 progress(1)
     return Pool(
