@@ -84,7 +84,8 @@ def _pool(work: Path) -> Store:
 
 
 def _run_scorer(work: Path, store: Store, leak: str) -> Audited:
-    script = work / "scorer.py"
+    script = work / ".snakemake" / "scripts" / "scorer.py"  # where Snakemake puts a rule's script
+    script.parent.mkdir(parents=True, exist_ok=True)
     script.write_text(
         SCORER.format(anchors=ANCHORS, out=OUT, store=store.root, leak=leak or "pass")
     )
@@ -102,17 +103,23 @@ def work(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return tmp_path
 
 
+def _records(work: Path) -> Records:
+    return Records(Store(work / "store"))
+
+
 def test_clean_scorer_passes_and_its_opens_are_recorded(work: Path) -> None:
     item = _run_scorer(work, _pool(work), leak="")
     opened = item.record["opened"]
     assert [(e["artifact"], e["role"]) for e in opened] == [(ANCHORS, "anchors")]
-    report = audit([item])
+    recognised = item.record["opened_recognised"]
+    assert recognised["system"] > 10 and recognised["code"] >= 1  # the interpreter, the package
+    report = audit([item], _records(work))
     assert report["ok"] and report["leaks"] == [] and report["checked_jobs"] == 1
 
 
 def test_mutation_read_table_on_the_results_path_is_caught(work: Path) -> None:
     item = _run_scorer(work, _pool(work), leak=f'pq.read_table("{COSTS}")')
-    report = audit([item])
+    report = audit([item], _records(work))
     assert not report["ok"]
     [leak] = report["leaks"]
     assert (leak["check"], leak["file"], leak["role"], leak["split"]) == (
@@ -132,8 +139,8 @@ def test_mutation_read_through_the_store_object_path_is_caught(work: Path) -> No
         f'    pq.read_table(store.object_path(sha256_file("{COSTS}")))'
     )
     item = _run_scorer(work, store, leak=textwrap.dedent(leak))
-    leaks = audit([item])["leaks"]
-    via_store = [v for v in leaks if v["file"].startswith(str(store.root))]
+    leaks = audit([item], _records(work))["leaks"]
+    via_store = [v for v in leaks if v["file"].startswith("store:objects/")]
     assert via_store and via_store[0]["artifact"] == COSTS and via_store[0]["role"] == "costs"
     assert f"(= {COSTS})" in describe(via_store)
 
@@ -145,27 +152,81 @@ def test_declared_costs_input_is_a_static_leak(work: Path) -> None:
         "inputs": [{"path": "results/candidates/wall/test/costs.parquet"}],
         "opened": [],
     }
-    [leak] = audit([Audited(OUT, "r" * 64, record, "deployable")])["leaks"]
+    [leak] = audit([Audited(OUT, "r" * 64, record, "deployable")], _records(work))["leaks"]
     assert leak["check"] == "static" and leak["role"] == "costs"
 
 
-def test_probe_may_read_train_and_val_costs_only() -> None:
+def test_probe_may_read_train_and_val_costs_only(work: Path) -> None:
     def record(split: str) -> dict:
         path = f"results/candidates/wall/{split}/costs.parquet"
         return {"rule": "probe_select", "wildcards": {"env": "wall"}, "opened": [],
                 "inputs": [{"path": path}]}  # fmt: skip
 
+    records = _records(work)
     assert audit(
-        [Audited("a", "1", record("train"), None), Audited("b", "2", record("val"), None)]
+        [Audited("a", "1", record("train"), None), Audited("b", "2", record("val"), None)],
+        records,
     )["ok"]
-    assert not audit([Audited("c", "3", record("test"), None)])["ok"]
+    assert not audit([Audited("c", "3", record("test"), None)], records)["ok"]
 
 
-def test_untraced_or_unknown_jobs_are_failures_not_passes() -> None:
+def test_untraced_or_unknown_jobs_are_failures_not_passes(work: Path) -> None:
     record = {"rule": "score", "wildcards": {}, "inputs": []}
+    records = _records(work)
     with pytest.raises(LeakDetected, match="no OS-level trace"):
-        audit([Audited(OUT, "1" * 64, record, "deployable")])
+        audit([Audited(OUT, "1" * 64, record, "deployable")], records)
+    unknown = {**record, "rule": "train_predictor", "opened": []}
     with pytest.raises(LeakDetected, match="no leakage policy"):
-        audit([Audited(OUT, "2" * 64, {**record, "rule": "train_predictor", "opened": []}, None)])
+        audit([Audited(OUT, "2" * 64, unknown, None)], records)
     with pytest.raises(LeakDetected, match="oracle"):
-        audit([Audited(OUT, "3" * 64, record, "oracle")])
+        audit([Audited(OUT, "3" * 64, record, "oracle")], records)
+
+
+@pytest.mark.parametrize("where", ["results/notes/pusht_costs.parquet", "TMP"])
+def test_mutation_a_renamed_copy_of_held_out_costs_is_caught(
+    work: Path, where: str, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    """Caught twice: by content (its bytes are the costs') and by the allow-list (the file has
+    no role the score rule may read)."""
+    store = _pool(work)
+    copy = (
+        tmp_path_factory.mktemp("elsewhere", numbered=True) / "x.bin"
+        if where == "TMP"
+        else work / where
+    )
+    copy.parent.mkdir(parents=True, exist_ok=True)
+    copy.write_bytes((work / COSTS).read_bytes())
+    item = _run_scorer(work, store, leak=f'pq.read_table("{copy}")')
+    report = audit([item], _records(work))
+    checks = {(v["check"], v["role"]) for v in report["leaks"]}
+    assert ("content", "costs") in checks and (
+        "allow-list",
+        "temp" if where == "TMP" else "other",
+    ) in checks
+    assert f"via {COSTS}" in describe(report["leaks"])
+
+
+def test_mutation_a_helper_rule_that_converts_costs_to_csv_is_caught(work: Path) -> None:
+    """The CSV's bytes are not the costs', but its lineage is: the taint names the path."""
+    store = _pool(work)
+    helper = Job(
+        "costs_to_csv", {"env": "pusht"}, [COSTS], ["results/helper/costs.csv"], {}, 1, store
+    )
+    helper.write_bytes("results/helper/costs.csv", b"anchor_id,cand_id,true_cost\n0,0,0.5\n")
+    helper.finish()
+    item = _run_scorer(work, store, leak='open("results/helper/costs.csv").read()')
+    leaks = audit([item], _records(work))["leaks"]
+    [taint] = [v for v in leaks if v["check"] == "lineage"]
+    assert taint["file"] == "results/helper/costs.csv" and taint["split"] == "test"
+    assert taint["via"] == ["results/helper/costs.csv (rule costs_to_csv)", COSTS]
+    assert "via results/helper/costs.csv (rule costs_to_csv) <- " + COSTS in describe([taint])
+
+
+def test_mutation_a_subprocess_that_reads_costs_is_caught(work: Path) -> None:
+    leak = (
+        "import subprocess, sys\n"
+        f"    subprocess.run([sys.executable, '-c', 'open(\"{COSTS}\", \"rb\").read()'], check=True)"
+    )
+    item = _run_scorer(work, _pool(work), leak=leak)
+    [leak_found] = [v for v in audit([item], _records(work))["leaks"] if v["check"] == "dynamic"]
+    assert leak_found["file"] == COSTS and leak_found["split"] == "test"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -53,22 +54,33 @@ def test_resolve_maps_results_files_and_store_objects_to_artifacts(tmp_path: Pat
     def producers(s: str) -> list:
         return [("rec", record)] if s == sha else []
 
+    loose = tmp_path / "notes.parquet"  # in the working directory, outside the layout
+    loose.write_bytes(b"costs bytes")
     paths = [
         str(costs),
         str(store.object_path(sha)),
         str(store.object_path(other)),
-        str(tmp_path / "src" / "module.py"),  # not a workflow artifact
+        str(tmp_path / "src" / "module.py"),  # the code
         str(tmp_path / "results"),  # a directory
+        str(loose),
+        str(store.root / "lock"),
+        sys.executable,
     ]
-    entries = tracing.resolve(paths, tmp_path, store, producers)
+    places = tracing.Places(tmp_path, store, code=(tmp_path / "src",))
+    entries = tracing.resolve(paths, places, producers)
     assert [(e["via"], e["artifact"], e["role"], e["split"]) for e in entries] == [
         ("workdir", "results/candidates/wall/test/costs.parquet", "costs", "test"),
         ("store", "results/candidates/wall/test/costs.parquet", "costs", "test"),
         ("store", None, "unknown", None),
+        ("code", None, "code", None),
+        ("unlisted", None, "unlisted", None),
+        ("store-internal", None, "store-internal", None),
+        ("system", None, "system", None),
     ]
     assert entries[0]["sha256"] == sha256_file(costs) == entries[1]["sha256"]
-    own = tracing.resolve(paths, tmp_path, store, producers, own={sha, other})
-    assert [e["via"] for e in own] == ["workdir"]
+    assert entries[4]["sha256"] == sha  # copied bytes are hashed, for the audit's content check
+    own = tracing.resolve(paths, places, producers, own={sha, other})
+    assert [e["via"] for e in own][:1] == ["workdir"] and "store" not in [e["via"] for e in own]
 
 
 def test_missing_strace_is_a_clear_error(tmp_path: Path, monkeypatch) -> None:

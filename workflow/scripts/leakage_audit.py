@@ -18,7 +18,7 @@ with job(snakemake) as j:
         klass = metadata.get(b"scorer_class", b"").decode() or None
         audited.append(Audited(path, rec_sha, record, klass))
     scope = "/".join(v for k, v in snakemake.wildcards.items() if k in ("model", "env"))
-    report = {"scope": scope or "all", **audit(audited)}
+    report = {"scope": scope or "all", **audit(audited, records)}
     print(json.dumps(report, indent=2, sort_keys=True))
     if not report["ok"]:
         raise LeakDetected(f"{len(report['leaks'])} leak(s):\n" + describe(report["leaks"]))

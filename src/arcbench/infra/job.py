@@ -25,6 +25,11 @@ from arcbench.infra.logcapture import capture_log
 from arcbench.infra.records import RECORD_SCHEMA, Records
 from arcbench.infra.store import Store, resolve_root, sha256_file
 
+# the code a job may read: the arcbench package and the checkout's workflow (scripts, rules,
+# schemas, data) - not the rest of the checkout, where a copied artifact could hide
+_CHECKOUT = Path(__file__).resolve().parents[3]
+CODE = (_CHECKOUT / "src", _CHECKOUT / "workflow")
+
 
 @dataclass
 class Job:
@@ -102,11 +107,17 @@ class Job:
 
     # finishing
     def opened(self, trace: Path) -> list[dict[str, Any]]:
-        """The workflow artifacts the job body opened, from its OS-level trace (see tracing)."""
+        """Every file the job body opened, from its OS-level trace (see tracing), classified.
+        The record keeps each one that is not the interpreter, the OS or the code, and the
+        count of those (recognised by where they are, not left out by omission)."""
         tracing.mark_end()
         paths = tracing.read_opens(trace)
         own = set(self.outputs) | set(self._written.values())
-        return tracing.resolve(paths, Path.cwd(), self.store, Records(self.store).producers, own)
+        places = tracing.Places(Path.cwd(), self.store, code=CODE)
+        entries = tracing.resolve(paths, places, Records(self.store).producers, own)
+        plain = ("system", "code", "store-internal")
+        self.extra["opened_recognised"] = {k: sum(e["role"] == k for e in entries) for k in plain}
+        return [e for e in entries if e["role"] not in plain]
 
     def finish(self) -> dict[str, Any]:
         """Hash inputs and outputs, then save the record; every declared output must exist."""

@@ -26,6 +26,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -97,24 +98,91 @@ def read_opens(trace: Path) -> list[str]:
         match = _OPENED.search(line)
         if match is None or "O_WRONLY" in line or "O_DIRECTORY" in line:
             continue
+        if "O_CREAT" in line and "O_EXCL" in line:
+            continue  # created by this very open (a temp file): it cannot hold anyone's bytes
         path = match.group("path")
         if not path.endswith(" (deleted)"):
             seen.setdefault(path, None)
     return list(seen)
 
 
+# Where files a job may open without naming them in its policy live: the interpreter and its
+# packages (the venv may sit inside the checkout, so these are checked first), the OS, the code.
+_SYSTEM_DIRS = ("/usr", "/lib", "/lib64", "/bin", "/sbin", "/etc", "/proc", "/sys", "/dev", "/run")
+ALWAYS_ALLOWED = frozenset({"system", "code", "store-internal", "external"})
+
+
+@dataclass(frozen=True)
+class Places:
+    """The folders a trace is read against: the job's working directory, the store, the temp
+    dir and the code (the package and the workflow). Anything a job opens inside the working
+    directory, the store or the temp dir must be a known artifact or a known place."""
+
+    workdir: Path
+    store: Store
+    code: tuple[Path, ...] = ()
+    temp: Path = field(default_factory=lambda: Path(tempfile.gettempdir()).resolve())
+
+    def system(self) -> tuple[Path, ...]:
+        prefixes = {sys.prefix, sys.base_prefix, sys.exec_prefix, *map(str, _site_dirs())}
+        return tuple(Path(p).resolve() for p in sorted(prefixes)) + tuple(map(Path, _SYSTEM_DIRS))
+
+
+def _site_dirs() -> list[str]:
+    import site
+
+    return [*site.getsitepackages(), site.getusersitepackages()]
+
+
+def _under(path: Path, roots: Iterable[Path]) -> bool:
+    return any(path == root or path.is_relative_to(root) for root in roots)
+
+
+def _own_temp(path: Path, own: set[str], workdir: Path) -> bool:
+    """An atomic writer's temp file of one of the job's outputs (`.<name>.<random>.tmp`)."""
+    name = path.name
+    if not (name.startswith(".") and name.endswith(".tmp")) or not path.is_relative_to(workdir):
+        return False
+    folder = path.parent.relative_to(workdir)
+    return any(Path(o).parent == folder and name.startswith(f".{Path(o).name}.") for o in own)
+
+
+def _place(path: Path, places: Places, own: set[str]) -> str | None:
+    """The class of a file that is not a results/resources artifact or a store object, or None
+    for what is not the job's read at all (its own outputs' temp files)."""
+    store_root = places.store.root.resolve()
+    if _under(path, places.system()):
+        return "system"
+    if path.is_relative_to(store_root):
+        rel = path.relative_to(store_root).parts
+        if rel[:1] == ("evaluations",):
+            return "registry"  # the probe's once-per-selection registry of test evaluations
+        return "store-internal" if rel[:1] in (("lock",), ("tmp",)) else "store-other"
+    if _own_temp(path, own, places.workdir):
+        return None
+    if _under(path, places.code) or _under(path, [places.workdir / ".snakemake"]):
+        return "code"
+    if path.is_relative_to(places.workdir):
+        return "unlisted"  # in the working directory, outside the results layout
+    if path.is_relative_to(places.temp):
+        return "temp"
+    return "external"
+
+
 def resolve(
     paths: Iterable[str],
-    workdir: Path,
-    store: Store,
+    places: Places,
     producers: Producers,
     own: Iterable[str] = (),
 ) -> list[dict[str, Any]]:
-    """The opened workflow artifacts: results/resources files and store objects, each with its
-    hash, the results path it stands for and that path's role. Library files, sources and the
-    job's own outputs (read back when they are stored; `own` holds their paths and hashes) are
-    not artifacts and are left out."""
-    workdir, objects = workdir.resolve(), (store.root / "objects").resolve()
+    """Every file the job opened for reading, classified: results/resources files and store
+    objects as artifacts (hash, the results path they stand for, its role), every other file by
+    where it is (`system`, `code`, `store-internal`, `registry`, `temp`, `unlisted`,
+    `store-other`, `external`), with the hash of anything that is not system or code (so the
+    audit can recognise copied bytes). The job's own outputs (read back when they are stored;
+    `own` holds their paths and hashes) are left out, as are directories."""
+    workdir, objects = places.workdir.resolve(), (places.store.root / "objects").resolve()
+    places = Places(workdir, places.store, tuple(p.resolve() for p in places.code), places.temp)
     own = set(own)
     entries: list[dict[str, Any]] = []
     for raw in paths:
@@ -122,32 +190,73 @@ def resolve(
         if path.is_dir():
             continue  # a directory opened to fsync it or list it, not a read of bytes
         if path.is_relative_to(objects):
-            sha, via = path.name, "store"
-            if sha in own:
-                continue
-            artifact = next(
-                (o["path"] for _, r in producers(sha) for o in r["outputs"] if o["sha256"] == sha),
-                None,
-            )
-            shown = str(path)
+            entry = _store_object(path, own, producers)
         elif path.is_relative_to(workdir) and path.relative_to(workdir).parts[0] in (
             "results",
             "resources",
         ):
-            shown = artifact = str(path.relative_to(workdir))
-            if artifact in own or not path.is_file():
-                continue
-            sha, via = sha256_file(path), "workdir"
+            entry = _workdir_artifact(path, workdir, own)
         else:
-            continue
-        role = role_of(artifact) if artifact else None
-        entries.append(
-            {
-                "path": shown,
-                "via": via,
-                "sha256": sha,
-                "artifact": artifact,
-                **(role.as_dict() if role else {"role": "unknown", "env": None, "split": None}),
+            place = _place(path, places, own)
+            if place is None:
+                continue
+            entry = {
+                "path": _shown(path, place, workdir, places.store.root.resolve()),
+                "via": place,
+                "sha256": None if place in ("system", "code") else _hash(path),
+                "artifact": None,
+                "role": place,
+                "env": None,
+                "split": None,
             }
-        )
+        if entry is not None:
+            entries.append(entry)
     return entries
+
+
+def _shown(path: Path, place: str, workdir: Path, store_root: Path) -> str:
+    """How a classified file is named in the record: relative to the store (`store:...`) or to
+    the working directory where it lies in one, so that records and audits read the same in
+    every clone."""
+    if path.is_relative_to(store_root):
+        return "store:" + path.relative_to(store_root).as_posix()
+    if place == "unlisted":
+        return path.relative_to(workdir).as_posix()
+    return str(path)
+
+
+def _hash(path: Path) -> str | None:
+    try:
+        return sha256_file(path) if path.is_file() else None
+    except OSError:
+        return None
+
+
+def _store_object(path: Path, own: set[str], producers: Producers) -> dict[str, Any] | None:
+    sha = path.name
+    if sha in own:
+        return None
+    artifact = next(
+        (o["path"] for _, r in producers(sha) for o in r["outputs"] if o["sha256"] == sha), None
+    )
+    role = role_of(artifact) if artifact else None
+    return {
+        "path": str(path),
+        "via": "store",
+        "sha256": sha,
+        "artifact": artifact,
+        **(role.as_dict() if role else {"role": "unknown", "env": None, "split": None}),
+    }
+
+
+def _workdir_artifact(path: Path, workdir: Path, own: set[str]) -> dict[str, Any] | None:
+    artifact = str(path.relative_to(workdir))
+    if artifact in own or not path.is_file():
+        return None
+    return {
+        "path": artifact,
+        "via": "workdir",
+        "sha256": sha256_file(path),
+        "artifact": artifact,
+        **role_of(artifact).as_dict(),
+    }
