@@ -118,3 +118,19 @@ def test_diagnostic_terminal_scorers_read_terminals() -> None:
     np.testing.assert_allclose(
         scorers.score_terminals(anchors, costs, scorers.get("terminal_manhattan")), [7.0, 1.0]
     )
+
+
+def test_a_score_job_refuses_non_finite_scores() -> None:
+    """A world model whose objective returns NaN (or inf) writes no score table."""
+    import pyarrow as pa
+    import pytest
+
+    cands = pa.table({"anchor_id": [0, 0, 1], "cand_id": [0, 1, 0]})
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(tables.NonFiniteScores, match="anchor_id 0, cand_id 1"):
+            scorers.score_table(
+                cands,
+                np.array([0.1, bad, 0.3]),
+                scorers.get("official_l2"),
+                {"name": "local", "source": "test", "predictor_sha256": "", "encoder_sha256": ""},
+            )

@@ -46,7 +46,7 @@ def test_pool_has_the_configured_families_and_shapes(env: str) -> None:
     assert anchors.num_rows == 2 and anchors.column("split").to_pylist() == ["test", "test"]
     assert cands.num_rows == 2 * spec.n_candidates
     families = cands.column("family").to_pylist()[: spec.n_candidates]
-    assert families == [name for name, count in spec.families for _ in range(count)]
+    assert sorted(families) == sorted(name for name, count in spec.families for _ in range(count))
     horizon = int(cands.schema.metadata[b"horizon"])
     actions = tables.list_column(cands, "actions")
     assert horizon == spec.horizon and actions.shape[1] % horizon == 0

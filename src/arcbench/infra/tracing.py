@@ -109,6 +109,7 @@ def read_opens(trace: Path) -> list[str]:
 # Where files a job may open without naming them in its policy live: the interpreter and its
 # packages (the venv may sit inside the checkout, so these are checked first), the OS, the code.
 _SYSTEM_DIRS = ("/usr", "/lib", "/lib64", "/bin", "/sbin", "/etc", "/proc", "/sys", "/dev", "/run")
+_CACHE = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
 ALWAYS_ALLOWED = frozenset({"system", "code", "store-internal", "external"})
 
 
@@ -125,7 +126,13 @@ class Places:
 
     def system(self) -> tuple[Path, ...]:
         prefixes = {sys.prefix, sys.base_prefix, sys.exec_prefix, *map(str, _site_dirs())}
-        return tuple(Path(p).resolve() for p in sorted(prefixes)) + tuple(map(Path, _SYSTEM_DIRS))
+        caches = [Path(os.environ.get("MESA_SHADER_CACHE_DIR", _CACHE / "mesa_shader_cache"))]
+        caches.append(_CACHE / "fontconfig")  # the renderers' and fonts' own caches
+        return (
+            tuple(Path(p).resolve() for p in sorted(prefixes))
+            + tuple(map(Path, _SYSTEM_DIRS))
+            + tuple(c.resolve() for c in caches)
+        )
 
 
 def _site_dirs() -> list[str]:
