@@ -38,6 +38,9 @@ class Env(ABC):
     action_dim: int
     proprio_dim: int
     frameskip: int = 5
+    # (low, high) of every action dim, where the env's action space is a box; a planner clips
+    # its denormalised actions to it before they are executed
+    action_box: tuple[float, float] | None = None
 
     @abstractmethod
     def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:

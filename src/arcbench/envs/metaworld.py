@@ -40,6 +40,7 @@ class MetaWorldEnv(Env):
     name = "metaworld"
     action_dim = 4
     proprio_dim = 4
+    action_box = (-1.0, 1.0)
 
     def __init__(self, render_size: int = 64) -> None:
         import metaworld

@@ -89,6 +89,7 @@ class PointMazeEnv(Env):
     state_dim = 4
     action_dim = 2
     proprio_dim = 4
+    action_box = (-1.0, 1.0)
 
     def __init__(self, maze: str = U_MAZE) -> None:
         self.model = mujoco.MjModel.from_xml_string(maze_xml(maze))

@@ -51,3 +51,9 @@ class Normalisation:
         """Raw proprio [..., p] -> normalised, computed in `dtype`."""
         x = np.asarray(proprio, dtype=dtype)
         return (x - self.proprio_mean.astype(dtype)) / self.proprio_std.astype(dtype)
+
+    def env_actions(self, chunks: np.ndarray) -> np.ndarray:
+        """Normalised model actions [L, frameskip * a] -> env actions [L * frameskip, a]: the
+        inverse of `actions` ("t (f d) -> (t f) d", then `a * std + mean`)."""
+        raw = np.asarray(chunks, dtype=np.float64) * self.action_std + self.action_mean
+        return raw.reshape(len(raw) * self.frameskip, -1)

@@ -44,6 +44,11 @@ class WorldModel:
         self._norm = Normalisation.from_stats(self.stats, self.frameskip)
 
     @property
+    def normalisation(self) -> Normalisation:
+        """The model-action units this model was trained in (its dataset's or DATA_STATS)."""
+        return self._norm
+
+    @property
     def tokens(self) -> int:
         grid = self.predictor.config.grid
         return grid[0] * grid[1]

@@ -1,0 +1,129 @@
+"""Closed-loop episodes: the CEM planner on a frozen world model, replanning every k chunks in
+the real simulator, as the official `plan_evaluator.unroll_agent`.
+
+Each plan encodes the current observation (rendered from the simulator's state), plans in
+normalised model actions with the planning objective on the model's unroll (`final_latents` and
+the same objectives that score the fixed pools: one code path), keeps the first min(k, L)
+chunks, denormalises them, splits each into `frameskip` env actions, clips them to the env's
+action box and executes them open-loop. The horizon is L = min(H, chunks left). Success is the
+official criterion at the final state (`Env.success`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from arcbench.envs.base import Anchor, Env
+from arcbench.models.objectives import OBJECTIVES
+from arcbench.models.world_model import WorldModel
+from arcbench.planning.cem import CEMConfig, PlanningError, plan
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One executed episode: every env state [steps + 1, S], the executed env actions
+    [steps, a], and what the table reports."""
+
+    states: np.ndarray
+    actions: np.ndarray
+    plan_steps: tuple[int, ...]  # env steps executed after each plan
+    success: bool
+    final_cost: float
+    plans: int
+    planner_queries: int
+
+
+def noise_seed(seed: int, episode: int, plan_index: int) -> int:
+    """The seed of one plan's torch.Generator: its own stream per (seed, episode, plan), so a
+    rerun of any episode is identical and no two plans share noise."""
+    words = f"cem/{seed}/{episode}/{plan_index}".encode()
+    return int.from_bytes(hashlib.sha256(words).digest()[:8], "little")
+
+
+class LatentCost:
+    """The planning objective of samples [L, N, A] from one context towards one goal."""
+
+    def __init__(self, model: WorldModel, env: Env, goal: np.ndarray, objective: str) -> None:
+        self.model, self.env, self.objective = model, env, OBJECTIVES[objective]
+        self.goal_v, self.goal_p = self._latents(goal)
+        self.ctx_v, self.ctx_p = self.goal_v, self.goal_p
+
+    def _latents(self, state: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+        image = self.env.render(state[None], self.model.image_size)
+        return self.model.encode(image), self.model.proprio_features(self.env.proprio(state[None]))
+
+    def observe(self, state: np.ndarray) -> None:
+        """Re-encode the current observation: every plan starts from a fresh one."""
+        self.ctx_v, self.ctx_p = self._latents(state)
+
+    @torch.inference_mode()
+    def __call__(self, actions: torch.Tensor) -> torch.Tensor:
+        n = actions.shape[1]
+        vis, prop = self.model.final_latents(
+            self.ctx_v.expand(n, -1, -1), self.ctx_p.expand(n, -1, -1), actions
+        )
+        return self.objective(vis, prop, self.goal_v, self.goal_p, self.model.alpha).float()
+
+
+def run_episode(
+    model: WorldModel,
+    env: Env,
+    anchor: Anchor,
+    k: int,
+    config: CEMConfig,
+    steps: int,
+    objective: str,
+    seed: int,
+    episode: int,
+) -> Episode:
+    """Plan and execute one episode of `steps` env steps, replanning every `k` chunks."""
+    where = f"{env.name} episode {episode} (seed {seed}, k={k})"
+    if not 1 <= k <= config.horizon:
+        raise PlanningError(f"{where}: k must be in 1..horizon {config.horizon}")
+    if steps % env.frameskip:
+        raise PlanningError(f"{where}: {steps} env steps is not a multiple of {env.frameskip}")
+    cost = LatentCost(model, env, anchor.goal, objective)
+    norm, action_dim = model.normalisation, env.action_dim * env.frameskip
+    states, actions = [np.asarray(anchor.start, dtype=np.float64)], []
+    done = plans = 0
+    while done < steps:
+        length = min(config.horizon, (steps - done) // env.frameskip)
+        cost.observe(states[-1])
+        generator = torch.Generator().manual_seed(noise_seed(seed, episode, plans))
+        chunks = plan(cost, length, action_dim, config, generator, k, f"{where} plan {plans}")
+        executed = norm.env_actions(chunks.numpy())
+        if env.action_box is not None:
+            executed = np.clip(executed, *env.action_box)
+        states += list(env.rollout(states[-1][None], executed[None])[0, 1:])
+        actions.append(executed)
+        done += len(executed)
+        plans += 1
+    final = states[-1][None]
+    goal = np.asarray(anchor.goal, dtype=np.float64)[None]
+    return Episode(
+        states=np.stack(states),
+        actions=np.concatenate(actions),
+        plan_steps=tuple(len(a) for a in actions),
+        success=bool(env.success(final, goal)[0]),
+        final_cost=float(env.true_cost(final, goal)[0]),
+        plans=plans,
+        planner_queries=plans * config.iterations * config.samples,
+    )
+
+
+def replay(
+    env: Env, start: np.ndarray, actions: np.ndarray, plan_steps: tuple[int, ...]
+) -> np.ndarray:
+    """Re-execute a stored episode from its start state, plan by plan as it ran (each plan's
+    actions from the state the previous one ended in): the states [T + 1, S], which must equal
+    the stored ones exactly (the simulators restore their full state)."""
+    states = [np.asarray(start, dtype=np.float64)]
+    lo = 0
+    for n in plan_steps:
+        states += list(env.rollout(states[-1][None], actions[None, lo : lo + n])[0, 1:])
+        lo += n
+    return np.stack(states)

@@ -1,0 +1,67 @@
+"""Closed-loop episodes on the real Wall simulator with a tiny world model: the horizon shrinks
+at the episode end, k chunks are executed per plan, reruns are identical, replays exact."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from arcbench.envs.wall import WallEnv
+from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
+from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
+from arcbench.models.world_model import WorldModel
+from arcbench.planning.cem import CEMConfig, PlanningError
+from arcbench.planning.episodes import noise_seed, replay, run_episode
+from arcbench.runtime import rng
+
+
+def _model() -> WorldModel:
+    torch.manual_seed(0)
+    enc = DinoVisionTransformer(
+        ViTConfig(img_size=32, patch_size=8, embed_dim=16, depth=1, num_heads=2)
+    )
+    cfg = AdaLNConfig(enc_dim=16, pred_dim=16, proprio_emb_dim=8, action_dim=10, proprio_dim=2,
+                      depth=1, num_heads=2, grid=(4, 4))  # fmt: skip
+    stats = {"action_mean": [0.0] * 10, "action_std": [0.5] * 10, "proprio_mean": [32.0, 32.0],
+             "proprio_std": [16.0, 16.0], "frameskip": 5}  # fmt: skip
+    return WorldModel(enc, AdaLNPredictor(cfg), ProprioEncoder(2, 8), stats, image_size=32)
+
+
+CONFIG = CEMConfig(iterations=2, samples=8, elites=3, horizon=4)
+
+
+@pytest.fixture(scope="module")
+def setup() -> tuple:
+    env = WallEnv()
+    return _model(), env, env.sample_anchor(rng(0, "episodes", 0), "test")
+
+
+@pytest.mark.parametrize(("k", "plan_steps"), [(4, (20, 10)), (1, (5,) * 6), (3, (15, 15))])
+def test_horizon_shrinks_and_k_chunks_are_executed(setup, k: int, plan_steps: tuple) -> None:
+    model, env, anchor = setup
+    episode = run_episode(model, env, anchor, k, CONFIG, 30, "official_l2", seed=0, episode=0)
+    assert episode.plan_steps == plan_steps and episode.plans == len(plan_steps)
+    assert episode.states.shape == (31, 2) and episode.actions.shape == (30, 2)
+    assert episode.planner_queries == len(plan_steps) * 2 * 8
+    goal = np.asarray(anchor.goal)[None]
+    assert episode.success == bool(env.success(episode.states[-1:], goal)[0])
+
+
+def test_same_seed_same_episode_and_the_replay_is_exact(setup) -> None:
+    model, env, anchor = setup
+    one = run_episode(model, env, anchor, 2, CONFIG, 30, "official_l2", seed=1, episode=4)
+    two = run_episode(model, env, anchor, 2, CONFIG, 30, "official_l2", seed=1, episode=4)
+    assert one.states.tobytes() == two.states.tobytes()
+    assert one.actions.tobytes() == two.actions.tobytes()
+    other = run_episode(model, env, anchor, 2, CONFIG, 30, "official_l2", seed=1, episode=5)
+    assert other.actions.tobytes() != one.actions.tobytes()  # another episode, other noise
+    again = replay(env, anchor.start, one.actions, one.plan_steps)
+    assert again.tobytes() == one.states.tobytes()
+    assert noise_seed(1, 4, 0) != noise_seed(1, 4, 1)
+
+
+def test_k_beyond_the_horizon_is_refused(setup) -> None:
+    model, env, anchor = setup
+    with pytest.raises(PlanningError, match=r"wall episode 2 .*k=5.*horizon 4"):
+        run_episode(model, env, anchor, 5, CONFIG, 30, "official_l2", seed=0, episode=2)
