@@ -141,10 +141,18 @@ envs:
     metaworld: {expert: 4, noisy_heuristic: 8, random_iid: 8, sinusoidal_xyz: 6, random_constant: 4, zero_action: 2}
     umaze: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
     fourrooms: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
+# The closed loop (Table 6, Figure 5): the CEM planner on the frozen world model in the real
+# simulators, every replan interval k on paired episodes. Episodes are 30 env steps (6 chunks),
+# as the official PointMaze, Push-T and Wall configs; success is the official criterion.
+closed_loop:
+  envs: [pointmaze, pusht]
+  objective: official_l2
+  steps: 30
 # Counts per scale (never in code). Pools: per env and split, the pool seeds (disjoint across
 # splits) and anchors per seed. FourRooms pool seeds also pick the door layout.
 scales:
   smoke:
+    closed_loop: {seeds: [100, 101], episodes: 1, sweep_ks: [1, 6], confirm_ks: [1, 6], planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}}
     training: {encoder_steps: 20, predictor_epochs: 1, undertraining_epochs: [2]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
@@ -159,6 +167,7 @@ scales:
       pusht: {trajectories: 8, length: 30}
       metaworld: {trajectories: 8, length: 30}
   default:
+    closed_loop: {seeds: [100, 101, 102], episodes: 12, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}}
     training: {encoder_steps: 400, predictor_epochs: 6, undertraining_epochs: [1, 2, 20]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -173,6 +182,7 @@ scales:
       pusht: {trajectories: 400, length: 50}
       metaworld: {trajectories: 300, length: 50}
   paper:
+    closed_loop: {seeds: [100, 101, 102], episodes: 48, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}}
     training: {encoder_steps: 6000, predictor_epochs: 50, undertraining_epochs: [1, 5, 10, 25]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}

@@ -145,6 +145,30 @@ def cmd_audit(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_replay(args: argparse.Namespace) -> int:
+    """Re-execute every stored closed-loop episode of an env x model in the simulator; each
+    must reproduce its stored states exactly."""
+    import numpy as np
+
+    from arcbench import layout
+    from arcbench.envs.registry import make_env
+    from arcbench.formats import tables
+    from arcbench.infra.config import load_yaml
+    from arcbench.planning.study import replay_stored
+    from arcbench.pools.candidates import env_settings
+
+    where = {"env": args.env, "model": args.model}
+    episodes = tables.read("episodes", layout.path("episodes", args.results, **where))
+    trajectories = dict(np.load(layout.path("trajectories", args.results, **where)))
+    env = make_env(args.env, env_settings(load_yaml(args.config)))
+    bad = replay_stored(env, episodes, trajectories)
+    env.close()
+    for line in bad:
+        print(f"MISMATCH {args.env}/{args.model} {line}", file=sys.stderr)
+    print(f"replayed {episodes.num_rows} episode(s) of {args.env}/{args.model}: {len(bad)} differ")
+    return 1 if bad else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="arcbench", description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -152,7 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="store root (default: $ARCBENCH_STORE, config.yaml `store:`, .arcbench/store)",
     )
     sub = parser.add_subparsers(dest="command", required=True)
-    for add in (_store_commands, _prov_command, _lock_commands, _audit_command):
+    for add in (_store_commands, _prov_command, _lock_commands, _audit_command, _replay_command):
         add(sub)
     return parser
 
@@ -228,6 +252,15 @@ def _audit_command(sub: Any) -> None:
     aud.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples")
     aud.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     aud.set_defaults(func=cmd_audit)
+
+
+def _replay_command(sub: Any) -> None:
+    rep = sub.add_parser("replay", help="re-execute stored closed-loop episodes in the simulator")
+    rep.add_argument("--env", required=True)
+    rep.add_argument("--model", default="local")
+    rep.add_argument("--results", default="results", help="the workflow's results folder")
+    rep.add_argument("--config", default="config.yaml", help="for the simulator settings")
+    rep.set_defaults(func=cmd_replay)
 
 
 def main(argv: list[str] | None = None) -> int:

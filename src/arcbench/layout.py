@@ -6,8 +6,8 @@ One table, three users: the rules name their outputs and build their inputs from
 has the role `other`; a test checks that every file a build writes has a known one.
 
 Roles are what the leakage audit reasons about: `costs` (true costs and executed terminals),
-`anchors`, `candidates`, `scores`, `model`, `dataset`, `checkpoint`, `probe`, `audit`, `table`,
-`figure`.
+`anchors`, `candidates`, `scores`, `model`, `dataset`, `checkpoint`, `probe`, `episodes`
+(closed-loop episodes and their trajectories), `audit`, `table`, `figure`.
 """
 
 from __future__ import annotations
@@ -35,6 +35,8 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "selection": ("probe", "results/probe/{env}/selection.json"),
     "alternatives": ("probe", "results/probe/{env}/test/alternatives.parquet"),
     "terminals": ("probe", "results/probe/{env}/test/predicted_terminals.parquet"),
+    "episodes": ("episodes", "results/closed_loop/masking/{env}/{model}/episodes.parquet"),
+    "trajectories": ("episodes", "results/closed_loop/masking/{env}/{model}/trajectories.npz"),
     "reproducibility": ("audit", "results/audits/reproducibility.json"),
     "leakage": ("audit", "results/audits/leakage/{model}/{env}.json"),
     "leakage_all": ("audit", "results/audits/leakage.json"),

@@ -136,10 +136,16 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     probe_envs = len(config["probe"]["envs"])
     topology = 2  # U-Maze, FourRooms: one diagnostic score job each
     score_jobs = len(scored) + variants
-    audits = score_jobs + probe_envs + topology  # leakage audits: one per model x env
+    closed_envs = len(config["closed_loop"]["envs"])  # one episodes job and audit per env
+    audits = score_jobs + probe_envs + topology + closed_envs  # leakage audits: per model x env
 
     def one(*names: str) -> dict[str, int]:
         return {name: 1 for name in names}
+
+    closed_loop = {
+        "masking_episodes": closed_envs,
+        **one("masking", "replan_k", "leakage_audit_all"),
+    }
 
     model_tables = one(
         "undertraining_table",
@@ -168,7 +174,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "leakage_audit_all": 1,
         **{k: 1 for k in model_tables},
         **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
-        "figure_examples": 1,
+        **one("masking", "replan_k", "figure_examples"),
     }
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
@@ -205,6 +211,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/audit/leakage.py": leakage_chain,
         "src/arcbench/models/objectives.py": {
             **after_scores,
+            **closed_loop,
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
             **one("topology_stress", "figure_examples"),
             "leakage_audit": audits,
@@ -227,7 +234,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/models/train.py": {
             **models,
             **after_scores,
-            "leakage_audit": score_jobs + probe_envs,
+            **closed_loop,
+            "leakage_audit": score_jobs + probe_envs + closed_envs,
             "figure_examples": 1,
         },
         "src/arcbench/envs/wall.py": {
@@ -240,11 +248,12 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **one("probe_reruns", "cem_budget", "repair_table", "selection_audit"),
             **one("paper_comparison"),
         },
-        "src/arcbench/formats/arrays.py": {  # the datasets' and the probe features' npz
+        "src/arcbench/formats/arrays.py": {  # the datasets', probe features' and episodes' npz
             "dataset": 4,
             **models,
             **after_scores,
-            "leakage_audit": score_jobs + probe_envs,
+            **closed_loop,
+            "leakage_audit": score_jobs + probe_envs + closed_envs,
             "figure_examples": 1,
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via the job
@@ -255,8 +264,11 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **one("topology_stress", "figure_examples"),
             **models,
             **after_scores,
+            **closed_loop,
             "leakage_audit": audits,
         },
+        "src/arcbench/planning/cem.py": {**closed_loop, "leakage_audit": closed_envs},
+        "src/arcbench/audit/masking.py": one("masking", "replan_k"),
     }
     for module, expected in cases.items():
         redrawn = sum(name in expected for name in FIGURES)  # a figure reruns with its table

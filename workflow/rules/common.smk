@@ -54,7 +54,7 @@ LOCKS = (
 )
 # The figures, each named for the table it draws (arcbench.report.figures.FIGURES; not
 # imported here, so that parsing the DAG does not load matplotlib).
-FIGURES = ("official_audits", "topology_stress", "cem_budget")
+FIGURES = ("official_audits", "topology_stress", "cem_budget", "replan_k")
 # The envs of the encoder-swap and undertraining controls (the paper's Push-T and MetaWorld).
 VARIANT_ENVS = ["pusht", "metaworld"]
 # The encoder-swap variants: only the frozen backbone's pre-training changes.
@@ -107,5 +107,5 @@ wildcard_constraints:
     figure="|".join(FIGURES),
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
-    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic",
+    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic|masking",
     variant="dinov2|vjepa|random",

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop]
 properties:
   scale:
     description: which counts to use
@@ -91,8 +91,28 @@ properties:
       ".*":
         type: object
         additionalProperties: false
-        required: [pools, datasets, training]
+        required: [pools, datasets, training, closed_loop]
         properties:
+          closed_loop:
+            description: episode seeds (disjoint from the pools'), episodes per seed, the first seed's sweep of k and the other seeds' k, the CEM budget
+            type: object
+            additionalProperties: false
+            required: [seeds, episodes, sweep_ks, confirm_ks, planner]
+            properties:
+              seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true}
+              episodes: {type: integer, minimum: 1}
+              sweep_ks: {type: array, items: {type: integer, minimum: 1}, minItems: 1, uniqueItems: true}
+              confirm_ks: {type: array, items: {type: integer, minimum: 1}, minItems: 2, uniqueItems: true}
+              planner:
+                type: object
+                additionalProperties: false
+                required: [iterations, samples, elites, horizon]
+                properties:
+                  iterations: {type: integer, minimum: 1}
+                  samples: {type: integer, minimum: 2}
+                  elites: {type: integer, minimum: 2}
+                  horizon: {type: integer, minimum: 1}
+                  var_scale: {type: number, exclusiveMinimum: 0}
           training:
             type: object
             additionalProperties: false
@@ -226,6 +246,15 @@ properties:
       sizes: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
       draws: {type: integer, minimum: 1}
       scorers: {type: array, items: {type: string}, minItems: 1}
+  closed_loop:
+    description: the closed-loop masking study (Table 6, Figure 5); counts per scale in scales.<scale>.closed_loop
+    type: object
+    additionalProperties: false
+    required: [envs, objective, steps]
+    properties:
+      envs: {type: array, items: {enum: [pointmaze, wall, pusht]}, minItems: 1, uniqueItems: true}
+      objective: {enum: [official_l2, l1, repr_sim]}
+      steps: {type: integer, minimum: 5, multipleOf: 5}
   examples:
     type: object
     additionalProperties: false

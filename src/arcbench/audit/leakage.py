@@ -48,6 +48,8 @@ POLICIES: dict[str, Policy] = {
     "probe_features": Policy(_POOL_AND_MODEL),
     "probe_select": Policy(_PROBE, frozenset({"train", "val"})),
     "probe_evaluate": Policy(_PROBE | {"registry"}, frozenset({"train", "val"})),
+    # the planner in the loop: the model and the simulator (code), never a pool or its costs
+    "masking_episodes": Policy(frozenset({"model", "checkpoint"})),
 }
 COSTS_RULE = "candidate_costs"
 

@@ -77,7 +77,24 @@ SORT_KEYS = {
     "anchors": ["anchor_id"],
     "candidates": ["anchor_id", "cand_id"],
     "costs": ["anchor_id", "cand_id"],
+    "episodes": ["seed", "episode", "k"],
 }
+EPISODES = pa.schema(
+    [
+        ("env", pa.string()),
+        ("model", pa.string()),
+        ("seed", pa.int64()),  # the episode seed (an episode split's own, disjoint from pools')
+        ("episode", pa.int64()),
+        ("k", pa.int64()),  # replan interval in chunks
+        ("success", pa.bool_()),  # the official criterion at the final state
+        ("final_cost", pa.float64()),  # the env's true cost of the final state
+        ("plans", pa.int64()),
+        ("planner_queries", pa.int64()),  # candidate unrolls: plans x iterations x samples
+        ("start", F64_LIST),
+        ("goal", F64_LIST),
+        ("plan_steps", pa.list_(pa.int64())),  # env steps executed after each plan
+    ]
+)
 SCHEMAS = {
     "anchors": ANCHORS,
     "candidates": CANDIDATES,
@@ -85,6 +102,7 @@ SCHEMAS = {
     "scores": SCORES,
     "alternatives": ALTERNATIVES,
     "terminals": TERMINALS,
+    "episodes": EPISODES,
 }
 
 
@@ -126,7 +144,8 @@ def to_bytes(
     for field in schema:
         values = columns[field.name]
         if pa.types.is_list(field.type):
-            values = [np.asarray(v, dtype=np.float64).ravel().tolist() for v in values]
+            dtype = np.int64 if pa.types.is_integer(field.type.value_type) else np.float64
+            values = [np.asarray(v, dtype=dtype).ravel().tolist() for v in values]
         arrays.append(pa.array(values, type=field.type))
     table = pa.Table.from_arrays(arrays, schema=schema)
     check_finite(table, f"{kind} table being written", FINITE.get(kind, ()))

@@ -157,6 +157,30 @@ def cem_budget(frame: pd.DataFrame) -> Figure:
     return fig
 
 
+def replan_k(frame: pd.DataFrame) -> Figure:
+    """Figure 5: success against the replan interval k per domain - the first seed's sweep as a
+    line, the pooled k=1 / k=6 confirmation as markers with Wilson 95% intervals."""
+    envs = list(dict.fromkeys(frame["env"]))
+    fig = Figure(figsize=(4.2 * len(envs), 3.4), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(envs)))
+    for ax, env in zip(axes, envs, strict=True):
+        rows = frame[frame["env"] == env]
+        sweep = rows[rows["group"] == "sweep"].sort_values("k")
+        ax.plot(sweep["k"], 100 * sweep["rate"], marker="o", label="sweep (first seed)")
+        conf = rows[rows["group"] == "confirmation"].sort_values("k")
+        rate = 100 * conf["rate"].to_numpy(float)
+        err = [rate - 100 * conf["wilson_low"].to_numpy(float),
+               100 * conf["wilson_high"].to_numpy(float) - rate]  # fmt: skip
+        ax.errorbar(conf["k"], rate, yerr=err, fmt="s", capsize=4, label="all seeds (Wilson 95%)")
+        ax.set_xticks(sorted(set(rows["k"])))
+        ax.set_xlabel("replan interval k (chunks)")
+        ax.set_ylabel("success rate (%)")
+        ax.set_ylim(-2, 102)
+        ax.set_title(_label(env, ENV_NAMES))
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
+    return fig
+
+
 def render(fig: Figure) -> tuple[bytes, bytes]:
     """(PDF, PNG) bytes of a figure with no creation date or software string: same figure, same
     bytes."""
@@ -173,6 +197,7 @@ FIGURES = {
     "official_audits": (official_audits, ("env", "model", *WRONG_HIT, *REGRET)),
     "topology_stress": (topology_stress, ("env", "scorer", *WRONG_HIT, *REGRET)),
     "cem_budget": (cem_budget, ("env", "budget", "scorer", "mean_regret", "ci_low", "ci_high")),
+    "replan_k": (replan_k, ("env", "group", "k", "rate", "wilson_low", "wilson_high")),
 }
 
 

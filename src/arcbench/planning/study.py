@@ -1,0 +1,153 @@
+"""A closed-loop study: which episodes run (paired across k), running them, and their tables.
+
+The design is paired: episode i of a seed has one start, goal and noise stream for every k.
+The first seed runs the sweep (`sweep_ks`), the others the confirmation (`confirm_ks`); the
+single-seed sweep is the first seed of the confirmation, so no episode runs twice. Starts and
+goals come from each env's `sample_anchor` on the episode seeds, which must be disjoint from
+the seeds of the env's candidate pools.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from arcbench import runtime
+from arcbench.envs.base import Anchor, Env
+from arcbench.formats import arrays, tables
+from arcbench.models.world_model import WorldModel
+from arcbench.planning.cem import CEMConfig, PlanningError
+from arcbench.planning.episodes import Episode, replay, run_episode
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """One env's closed-loop study at the configured scale (plain params of the rule)."""
+
+    env: str
+    seeds: tuple[int, ...]
+    episodes: int
+    sweep_ks: tuple[int, ...]
+    confirm_ks: tuple[int, ...]
+    steps: int
+    objective: str
+    planner: CEMConfig
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any]) -> StudySpec:
+        return cls(
+            env=params["env"],
+            seeds=tuple(params["seeds"]),
+            episodes=int(params["episodes"]),
+            sweep_ks=tuple(params["sweep_ks"]),
+            confirm_ks=tuple(params["confirm_ks"]),
+            steps=int(params["steps"]),
+            objective=params["objective"],
+            planner=CEMConfig(**params["planner"]),
+        )
+
+    def runs(self) -> list[tuple[int, int, int]]:
+        """(seed, episode, k) of every episode, in the order they run."""
+        return [
+            (seed, episode, k)
+            for i, seed in enumerate(self.seeds)
+            for episode in range(self.episodes)
+            for k in (self.sweep_ks if i == 0 else self.confirm_ks)
+        ]
+
+
+def check_disjoint(spec: StudySpec, pool_seeds: dict[str, list[int]]) -> None:
+    """Episode seeds that overlap a pool's seeds are refused, naming the split and seeds."""
+    for split, seeds in sorted(pool_seeds.items()):
+        shared = sorted(set(spec.seeds) & set(seeds))
+        if shared:
+            raise PlanningError(
+                f"{spec.env}: closed-loop episode seeds {list(spec.seeds)} overlap the '{split}' "
+                f"pool's seeds {seeds} (shared {shared}); episodes need a split of their own"
+            )
+
+
+def episode_anchor(env: Env, root_seed: int, seed: int, episode: int) -> Anchor:
+    """Start and goal of episode `episode` of episode seed `seed`, fixed before anything runs."""
+    return env.sample_anchor(runtime.rng(root_seed, env.name, "episodes", seed, episode), "test")
+
+
+def run_study(
+    model: WorldModel,
+    env: Env,
+    spec: StudySpec,
+    root_seed: int,
+    progress: Callable[[int], object] | None = None,
+) -> tuple[list[tuple[int, int, int, Anchor, Episode]], int]:
+    """Every episode of the study, with its anchor; and the anchors' count."""
+    anchors = {
+        (seed, i): episode_anchor(env, root_seed, seed, i)
+        for seed in spec.seeds
+        for i in range(spec.episodes)
+    }
+    done = []
+    for seed, episode, k in spec.runs():
+        anchor = anchors[(seed, episode)]
+        result = run_episode(
+            model, env, anchor, k, spec.planner, spec.steps, spec.objective, seed, episode
+        )
+        done.append((seed, episode, k, anchor, result))
+        if progress is not None:
+            progress(1)
+    return done, len(anchors)
+
+
+def episode_tables(
+    env: str, model: str, done: list[tuple[int, int, int, Anchor, Episode]]
+) -> tuple[bytes, bytes]:
+    """The episodes table (declared schema, sorted by seed, episode, k) and the executed
+    trajectories (`states` [rows, T + 1, S], `actions` [rows, T, a]) in the table's row order."""
+    done = sorted(done, key=lambda row: row[:3])
+    table = tables.to_bytes(
+        "episodes",
+        {
+            "env": [env] * len(done),
+            "model": [model] * len(done),
+            "seed": [d[0] for d in done],
+            "episode": [d[1] for d in done],
+            "k": [d[2] for d in done],
+            "success": [d[4].success for d in done],
+            "final_cost": [d[4].final_cost for d in done],
+            "plans": [d[4].plans for d in done],
+            "planner_queries": [d[4].planner_queries for d in done],
+            "start": [d[3].start for d in done],
+            "goal": [d[3].goal for d in done],
+            "plan_steps": [list(d[4].plan_steps) for d in done],
+        },
+        metadata={"scorer_class": "deployable", "model_name": model},
+    )
+    trajectories = arrays.npz_bytes(
+        {
+            "states": np.stack([d[4].states for d in done]),
+            "actions": np.stack([d[4].actions for d in done]),
+        }
+    )
+    return table, trajectories
+
+
+def replay_stored(env: Env, episodes: Any, trajectories: dict[str, np.ndarray]) -> list[str]:
+    """Re-execute every stored episode (the episodes table and its trajectories) from its
+    start, plan by plan as it ran; a line per episode whose states differ in any bit."""
+    bad = []
+    for row, (seed, episode, k, start, steps) in enumerate(
+        zip(
+            *(
+                episodes.column(c).to_pylist()
+                for c in ("seed", "episode", "k", "start", "plan_steps")
+            ),
+            strict=True,
+        )
+    ):
+        states = replay(env, np.asarray(start), trajectories["actions"][row], tuple(steps))
+        if states.tobytes() != trajectories["states"][row].tobytes():
+            worst = float(np.abs(states - trajectories["states"][row]).max())
+            bad.append(f"seed {seed} episode {episode} k={k}: replay differs (max {worst:g})")
+    return bad

@@ -1,0 +1,65 @@
+"""The rows of the closed-loop tables: Table 6 (`masking`) and Figure 5's (`replan_k`), from
+the episodes table of each env x model (`results/closed_loop/masking/{env}/{model}/...`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from arcbench.audit.masking import masking_row, replan_rows
+from arcbench.formats import tables
+from arcbench.report.writers import TexSpec
+
+Entry = dict[str, Any]
+
+
+def _episodes(entry: Entry) -> Any:
+    return tables.read("episodes", entry["episodes"]).to_pandas()
+
+
+def masking(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
+    """Table 6: per env x model, k=1 vs k=6 over the paired confirmation episodes."""
+    level, resamples, seed = settings["level"], settings["resamples"], settings["seed"]
+    return [
+        {"env": e["env"], "model": e["model"], **masking_row(_episodes(e), level, resamples, seed)}
+        for e in entries
+    ]
+
+
+def replan_k(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
+    """Figure 5's table: per env x model, the sweep and the confirmation rows."""
+    return [
+        {"env": e["env"], "model": e["model"], **row}
+        for e in entries
+        for row in replan_rows(_episodes(e), settings["level"])
+    ]
+
+
+def _cells(row: dict[str, Any]) -> dict[str, str]:
+    n = row["pairs"]
+    return {
+        "k1": f"{row['k1_success']}/{n} ({100 * row['k1_rate']:.1f}\\%)",
+        "k6": f"{row['k6_success']}/{n} ({100 * row['k6_rate']:.1f}\\%)",
+        "delta": f"{row['delta_pp']:+.1f}",
+        "ci": f"[{row['ci_low_pp']:.1f}, {row['ci_high_pp']:.1f}]",
+        "discordant": f"{row['discordant_k1_only']} / {row['discordant_k6_only']}",
+        "p": f"{row['mcnemar_p']:.3g}",
+        "queries": f"{row['query_ratio']:.1f}$\\times$",
+    }
+
+
+MASKING = TexSpec(
+    [
+        ("env", "Domain"),
+        ("model", "Model"),
+        ("k1", "$k=1$ success"),
+        ("k6", "$k=6$ success"),
+        ("delta", "$\\Delta$ (pp)"),
+        ("ci", "95\\% CI (pp)"),
+        ("discordant", "Discordant ($k1$-only / reverse)"),
+        ("p", "McNemar $p$"),
+        ("queries", "Queries $k1/k6$"),
+    ],
+    "Closed-loop masking: paired episodes (same start, goal and planner noise at every k); only "
+    "the replan interval is manipulated; models trained locally in this DAG unless named.",
+    _cells,
+)

@@ -1,0 +1,44 @@
+"""Table 6's statistics against a hand computation: paired counts, McNemar, the bootstrap."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats as sstats
+
+from arcbench.audit.masking import masking_row, replan_rows
+
+
+def _episodes() -> pd.DataFrame:
+    # 10 paired episodes: k=1 wins 6, k=6 wins 2; discordant: 5 k1-only, 1 k6-only
+    k1 = [1, 1, 1, 1, 1, 1, 0, 0, 0, 0]
+    k6 = [0, 0, 0, 0, 0, 1, 1, 0, 0, 0]
+    rows = []
+    for i, (a, b) in enumerate(zip(k1, k6, strict=True)):
+        for k, won, queries in ((1, a, 60), (6, b, 10), (2, a, 30)):
+            rows.append({"seed": i // 5, "episode": i % 5, "k": k, "success": bool(won),
+                         "planner_queries": queries, "final_cost": 0.5})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def test_masking_row_by_hand() -> None:
+    row = masking_row(_episodes(), 0.95, 4000, 0)
+    assert (row["pairs"], row["k1_success"], row["k6_success"]) == (10, 6, 2)
+    assert row["delta_pp"] == pytest.approx(40.0)
+    assert (row["discordant_k1_only"], row["discordant_k6_only"]) == (5, 1)
+    assert row["mcnemar_p"] == pytest.approx(2 * sstats.binom.cdf(1, 6, 0.5))  # exact, two-sided
+    assert row["ci_low_pp"] < 40.0 < row["ci_high_pp"] and row["query_ratio"] == 6.0
+    diffs = np.array([1, 1, 1, 1, 1, 0, -1, 0, 0, 0], dtype=float)
+    rng = np.random.default_rng(0)
+    means = diffs[rng.integers(0, 10, size=(1000, 10))].mean(axis=1)
+    assert abs(row["ci_low_pp"] - 100 * np.quantile(means, 0.025)) < 5  # a percentile bootstrap
+
+
+def test_replan_rows_sweep_the_first_seed_and_pool_the_extremes() -> None:
+    rows = replan_rows(_episodes(), 0.95)
+    sweep = [r for r in rows if r["group"] == "sweep"]
+    assert [r["k"] for r in sweep] == [1, 2, 6] and all(r["seeds"] == 1 for r in sweep)
+    confirm = {r["k"]: r for r in rows if r["group"] == "confirmation"}
+    assert set(confirm) == {1, 6} and confirm[1]["successes"] == 6 and confirm[1]["episodes"] == 10
+    assert confirm[1]["wilson_low"] < 0.6 < confirm[1]["wilson_high"]

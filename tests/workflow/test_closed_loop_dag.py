@@ -1,0 +1,53 @@
+"""The closed loop in the smoke DAG: episodes, Table 6, Figure 5's table and figure, the
+leakage audit of the planner's jobs, and exact replays of every stored episode."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+from conftest import Workflow
+
+pytestmark = pytest.mark.smoke
+
+
+def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
+    work = smoke.workdir
+    masking = pd.read_csv(work / "results/tables/masking.csv")
+    assert set(masking["env"]) == {"pointmaze", "pusht"}
+    assert (masking["query_ratio"] == 6.0).all()  # six plans at k=1 for one at k=6
+    assert (
+        (masking["discordant_k1_only"] + masking["discordant_k6_only"]) <= masking["pairs"]
+    ).all()
+    replan = pd.read_csv(work / "results/tables/replan_k.csv")
+    assert set(replan["group"]) == {"sweep", "confirmation"}
+    for name in ("masking.tex", "../figures/replan_k.pdf", "../figures/replan_k.png"):
+        assert (work / "results/tables" / name).stat().st_size > 0
+    episodes = pd.read_parquet(work / "results/closed_loop/masking/pusht/local/episodes.parquet")
+    assert set(episodes["k"]) == {1, 6} and episodes["seed"].nunique() == 2
+    starts = episodes.groupby(["seed", "episode"])["start"].apply(
+        lambda s: len({tuple(v) for v in s})
+    )
+    assert (starts == 1).all()  # paired: one start per episode, whatever k
+
+
+def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
+    for env in ("pointmaze", "pusht"):
+        report = json.loads(
+            (smoke.workdir / f"results/audits/leakage/masking/{env}.json").read_text()
+        )
+        assert report["ok"] and report["checked_jobs"] == 1
+        [job] = report["jobs"]
+        assert job["job"].startswith("masking_episodes[") and job["roles_allowed"] == [
+            "checkpoint",
+            "model",
+        ]
+        assert {e["role"] for e in job["opened"]} == {"model"}
+
+
+@pytest.mark.parametrize("env", ["pointmaze", "pusht"])
+def test_every_stored_episode_replays_exactly(smoke: Workflow, env: str) -> None:
+    proc = smoke.arcbench("replay", "--env", env, "--config", str(smoke.repo / "config.yaml"))
+    assert proc.returncode == 0, proc.stderr
+    assert f"replayed 4 episode(s) of {env}/local: 0 differ" in proc.stdout

@@ -1,0 +1,65 @@
+# Stage: the closed loop - the CEM planner on the frozen world model in the real simulators,
+# paired episodes at every replan interval k (Table 6, Figure 5).
+
+
+include: "helpers/closed_loop.smk"
+
+
+rule masking_episodes:
+    input:
+        unpack(model_files),
+    output:
+        episodes=P.episodes,
+        trajectories=P.trajectories,
+    log:
+        "logs/masking_episodes/{env}/{model}.log",
+    benchmark:
+        "benchmarks/masking_episodes/{env}/{model}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["score"]
+    params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
+        code=env_fingerprint("closed_loop_episodes.py"),
+        study=study_spec,
+        pool_seeds=pool_seeds,
+        settings=score_settings,
+        env_settings=env_settings,
+        seed=config["seed"],
+        trace=True,  # record the files it opens, for the leakage audit
+    script:
+        "../scripts/closed_loop_episodes.py"
+
+
+rule masking:
+    input:
+        masking_inputs,
+    output:
+        **table_files("masking"),
+    log:
+        "logs/masking/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("masking_table.py"),
+        entries=masking_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/masking_table.py"
+
+
+rule replan_k:
+    input:
+        masking_inputs,
+    output:
+        path("table_csv", table="replan_k"),
+    log:
+        "logs/replan_k/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("replan_k_table.py"),
+        entries=masking_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/replan_k_table.py"

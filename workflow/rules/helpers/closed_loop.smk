@@ -1,0 +1,36 @@
+# Input helpers and params of the closed-loop stage's rules (closed_loop.smk).
+
+
+def study_spec(wildcards):
+    """One env's closed-loop study at the configured scale, as plain params."""
+    cl, scale = config["closed_loop"], config["scales"][SCALE]["closed_loop"]
+    return {
+        "env": wildcards.env,
+        "seeds": scale["seeds"],
+        "episodes": scale["episodes"],
+        "sweep_ks": scale["sweep_ks"],
+        "confirm_ks": scale["confirm_ks"],
+        "steps": cl["steps"],
+        "objective": cl["objective"],
+        "planner": scale["planner"],
+    }
+
+
+def pool_seeds(wildcards):
+    """The seeds of every pool of the env: the episodes' seeds must be disjoint from them."""
+    pools = config["scales"][SCALE]["pools"].get(wildcards.env, {})
+    return {split: entry["seeds"] for split, entry in pools.items()}
+
+
+def masking_entries(wildcards):
+    """Every closed-loop env's episodes under the configured model."""
+    return [
+        {"env": env, "model": MODEL, "episodes": path("episodes", env=env, model=MODEL)}
+        for env in config["closed_loop"]["envs"]
+    ]
+
+
+def masking_inputs(wildcards):
+    return [e["episodes"] for e in masking_entries(wildcards)] + [
+        leakage_file("masking", env) for env in config["closed_loop"]["envs"]
+    ]

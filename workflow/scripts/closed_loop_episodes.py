@@ -1,0 +1,31 @@
+"""Closed-loop episodes of one env x model: the CEM planner on the frozen world model, every
+configured replan interval k on paired episodes (arcbench.planning.study)."""
+
+from tqdm import tqdm
+
+from arcbench.envs.registry import make_env
+from arcbench.infra.job import job
+from arcbench.models.world_model import load_world_model
+from arcbench.planning.study import StudySpec, check_disjoint, episode_tables, run_study
+from arcbench.runtime import configure_torch
+
+with job(snakemake) as j:
+    p = snakemake.params
+    configure_torch(j.threads, p.settings["device"])
+    spec = StudySpec.from_params(p.study)
+    check_disjoint(spec, p.pool_seeds)
+    model = load_world_model(
+        snakemake.input.encoder,
+        snakemake.input.predictor,
+        p.settings["official"],
+        p.settings["device"],
+    )
+    env = make_env(spec.env, p.env_settings)
+    with tqdm(total=len(spec.runs()), desc=f"{spec.env} episodes", mininterval=5.0) as bar:
+        done, _ = run_study(model, env, spec, p.seed, bar.update)
+    env.close()
+    table, trajectories = episode_tables(spec.env, snakemake.wildcards.model, done)
+    j.write_bytes(snakemake.output.episodes, table)
+    j.write_bytes(snakemake.output.trajectories, trajectories)
+    wins = sum(d[4].success for d in done)
+    print(f"{spec.env}: {len(done)} episodes, {wins} successes")
