@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from scipy import stats as sstats
 
-from arcbench.audit.masking import masking_row, replan_rows
+from arcbench.audit.masking import enrichment_rows, masking_row, replan_rows, rescue_ratio
 
 
 def _episodes() -> pd.DataFrame:
@@ -42,3 +42,29 @@ def test_replan_rows_sweep_the_first_seed_and_pool_the_extremes() -> None:
     confirm = {r["k"]: r for r in rows if r["group"] == "confirmation"}
     assert set(confirm) == {1, 6} and confirm[1]["successes"] == 6 and confirm[1]["episodes"] == 10
     assert confirm[1]["wilson_low"] < 0.6 < confirm[1]["wilson_high"]
+
+
+def test_rescue_ratio_with_a_zero_cell_by_hand() -> None:
+    """Haldane-Anscombe: +1/2 in every cell; Katz interval on the log scale."""
+    ratio, lo, hi = rescue_ratio(5, 12, 0, 12, 0.95)
+    a, b, c, d = 5.5, 7.5, 0.5, 12.5
+    assert ratio == pytest.approx((a / (a + b)) / (c / (c + d)))
+    se = np.sqrt(1 / a - 1 / (a + b) + 1 / c - 1 / (c + d))
+    assert (lo, hi) == pytest.approx(
+        (ratio * np.exp(-1.959964 * se), ratio * np.exp(1.959964 * se))
+    )
+
+
+def test_enrichment_splits_episodes_by_prior_regret() -> None:
+    episodes = _episodes()
+    probe = (
+        episodes[["seed", "episode"]]
+        .drop_duplicates()
+        .assign(prior_regret=[0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0])
+    )
+    median, quartile = enrichment_rows(episodes, probe, 0.95)
+    assert (median["high_n"], median["low_n"]) == (5, 5)
+    # rescued = k1 won and k6 lost: episodes 0-4 (the five highest prior regrets)
+    assert (median["high_rescued"], median["low_rescued"]) == (5, 0)
+    assert median["regret_rescued"] == pytest.approx(0.7)
+    assert quartile["high_n"] == 3 and quartile["low_n"] == 3

@@ -32,6 +32,15 @@ def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
     assert (starts == 1).all()  # paired: one start per episode, whatever k
 
 
+def test_the_mirage_enrichment_is_built_and_labelled(smoke: Workflow) -> None:
+    table = pd.read_csv(smoke.workdir / "results/tables/mirage_enrichment.csv")
+    assert set(table["split"]) == {"median", "quartile"}
+    labels = dict(zip(table["env"], table["label"], strict=False))
+    assert labels == {"pointmaze": "paper domain", "pusht": "beyond the paper"}
+    assert (table["high_n"] + table["low_n"] <= table["episodes"]).all()
+    assert (table["ratio_ci_low"] > 0).all()  # zero cells still give a finite interval
+
+
 def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
     for env in ("pointmaze", "pusht"):
         report = json.loads(
@@ -44,6 +53,8 @@ def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
             "model",
         ]
         assert {e["role"] for e in job["opened"]} == {"model"}
+        probe = f"results/closed_loop/masking/{env}/local/mirage_probe.parquet"
+        assert report["diagnostic_tables"] == [probe]  # reads executed costs by design
 
 
 @pytest.mark.parametrize("env", ["pointmaze", "pusht"])

@@ -142,8 +142,10 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     def one(*names: str) -> dict[str, int]:
         return {name: 1 for name in names}
 
+    first_plan = {"mirage_probe": closed_envs, "mirage_enrichment": 1}
     closed_loop = {
         "masking_episodes": closed_envs,
+        **first_plan,
         **one("masking", "replan_k", "leakage_audit_all"),
     }
 
@@ -174,7 +176,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "leakage_audit_all": 1,
         **{k: 1 for k in model_tables},
         **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
-        **one("masking", "replan_k", "figure_examples"),
+        **one("masking", "replan_k", "mirage_enrichment", "figure_examples"),
     }
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
@@ -182,9 +184,11 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/infra/tracing.py": {},  # infrastructure: how opens are recorded
         "src/arcbench/infra/job.py": {},  # infrastructure: the job contract
         "src/arcbench/layout.py": leakage_chain,  # the artifact roles the audit reads
-        "src/arcbench/audit/metrics.py": {
+        "src/arcbench/audit/metrics.py": {  # the first-plan probe ranks by it too
             **model_tables,
             **probe_chain,
+            **first_plan,
+            "leakage_audit": probe_envs + closed_envs,
             **one("topology_stress", "figure_examples"),
         },
         "src/arcbench/audit/summaries.py": one(
@@ -221,8 +225,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "diagnostic_score": topology,
             **model_tables,
             **probe_chain,
+            **first_plan,  # it executes its candidates through the same code
             **one("topology_stress", "figure_examples"),
-            "leakage_audit": probe_envs + topology,
+            "leakage_audit": probe_envs + topology + closed_envs,
         },
         "src/arcbench/envs/grids.py": {  # U-Maze, FourRooms
             "candidate_pool": topology,
@@ -268,7 +273,12 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "leakage_audit": audits,
         },
         "src/arcbench/planning/cem.py": {**closed_loop, "leakage_audit": closed_envs},
-        "src/arcbench/audit/masking.py": one("masking", "replan_k"),
+        "src/arcbench/planning/mirage.py": {
+            **first_plan,
+            "leakage_audit": closed_envs,
+            "leakage_audit_all": 1,
+        },
+        "src/arcbench/audit/masking.py": one("masking", "replan_k", "mirage_enrichment"),
     }
     for module, expected in cases.items():
         redrawn = sum(name in expected for name in FIGURES)  # a figure reruns with its table

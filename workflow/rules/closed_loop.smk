@@ -63,3 +63,44 @@ rule replan_k:
         settings=audit_settings,
     script:
         "../scripts/replan_k_table.py"
+
+
+rule mirage_probe:
+    input:
+        unpack(model_files),
+    output:
+        P.mirage_probe,
+    log:
+        "logs/mirage_probe/{env}/{model}.log",
+    benchmark:
+        "benchmarks/mirage_probe/{env}/{model}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["score"]
+    params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
+        code=env_fingerprint("mirage_probe.py"),
+        study=study_spec,
+        pool=probe_pool,
+        settings=score_settings,
+        env_settings=env_settings,
+        seed=config["seed"],
+    script:
+        "../scripts/mirage_probe.py"
+
+
+rule mirage_enrichment:
+    input:
+        enrichment_inputs,
+    output:
+        path("table_csv", table="mirage_enrichment"),
+    log:
+        "logs/mirage_enrichment/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("mirage_enrichment.py"),
+        entries=masking_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/mirage_enrichment.py"

@@ -81,6 +81,6 @@ def all_targets():
         + table_outputs("repair")
         + [path("selection_audit"), path("reruns")]
         + table_outputs("topology_stress", "cem_budget", "paper_comparison")
-        + table_outputs("masking", "replan_k")
+        + table_outputs("masking", "replan_k", "mirage_enrichment")
         + [path(f"figure_{ext}", figure=f) for f in figures for ext in ("pdf", "png")]
     )

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from scipy.stats import norm
 
 from arcbench.audit import stats
 
@@ -82,4 +83,60 @@ def replan_rows(frame: pd.DataFrame, level: float) -> list[dict[str, Any]]:
                     "mean_final_cost": float(np.mean(runs["final_cost"])),
                 }
             )
+    return rows
+
+
+def rescue_ratio(
+    hi_rescued: int, hi_n: int, lo_rescued: int, lo_n: int, level: float
+) -> tuple[float, float, float]:
+    """Rescue-rate ratio high/low Mirage and its CI on the log scale (Katz), with the
+    Haldane-Anscombe correction (+1/2 to every cell) so a zero cell still gives a finite ratio
+    and interval: the point estimate is then the corrected ratio."""
+    a, b = hi_rescued + 0.5, hi_n - hi_rescued + 0.5
+    c, d = lo_rescued + 0.5, lo_n - lo_rescued + 0.5
+    ratio = (a / (a + b)) / (c / (c + d))
+    se = np.sqrt(1 / a - 1 / (a + b) + 1 / c - 1 / (c + d))
+    z = float(norm.ppf(0.5 + level / 2))
+    return float(ratio), float(ratio * np.exp(-z * se)), float(ratio * np.exp(z * se))
+
+
+def enrichment_rows(
+    episodes: pd.DataFrame, probe: pd.DataFrame, level: float, fast: int = 1, slow: int = 6
+) -> list[dict[str, Any]]:
+    """Rescue (success at k=fast, failure at k=slow) among high- vs low-Mirage episodes, by the
+    first-plan prior regret: a median split (high: above the median) and, as a sensitivity row,
+    the top vs the bottom quartile."""
+    both = pairs(episodes, fast, slow).merge(probe[["seed", "episode", "prior_regret"]])
+    both["rescued"] = both["success_fast"] & ~both["success_slow"]
+    regret = both["prior_regret"]
+    splits = {
+        "median": (regret > regret.median(), regret <= regret.median()),
+        "quartile": (regret >= regret.quantile(0.75), regret <= regret.quantile(0.25)),
+    }
+    rows = []
+    for name, (high, low) in splits.items():
+        hi, lo = both[high], both[low]
+        ratio, r_lo, r_hi = rescue_ratio(
+            int(hi["rescued"].sum()), len(hi), int(lo["rescued"].sum()), len(lo), level
+        )
+        rescued = both["rescued"]
+        rows.append(
+            {
+                "split": name,
+                "episodes": len(both),
+                "high_n": len(hi),
+                "high_rescued": int(hi["rescued"].sum()),
+                "high_rate": float(hi["rescued"].mean()) if len(hi) else float("nan"),
+                "low_n": len(lo),
+                "low_rescued": int(lo["rescued"].sum()),
+                "low_rate": float(lo["rescued"].mean()) if len(lo) else float("nan"),
+                "ratio": ratio,
+                "ratio_ci_low": r_lo,
+                "ratio_ci_high": r_hi,
+                "regret_rescued": float(regret[rescued].mean()) if rescued.any() else float("nan"),
+                "regret_not_rescued": float(regret[~rescued].mean())
+                if (~rescued).any()
+                else float("nan"),
+            }
+        )
     return rows

@@ -78,6 +78,7 @@ SORT_KEYS = {
     "candidates": ["anchor_id", "cand_id"],
     "costs": ["anchor_id", "cand_id"],
     "episodes": ["seed", "episode", "k"],
+    "mirage_probe": ["seed", "episode"],
 }
 EPISODES = pa.schema(
     [
@@ -95,6 +96,16 @@ EPISODES = pa.schema(
         ("plan_steps", pa.list_(pa.int64())),  # env steps executed after each plan
     ]
 )
+MIRAGE_PROBE = pa.schema(
+    [
+        ("env", pa.string()),
+        ("model", pa.string()),
+        ("seed", pa.int64()),
+        ("episode", pa.int64()),
+        ("prior_regret", pa.float64()),  # top-1 regret of the first plan's fixed candidates
+        ("useful", pa.bool_()),
+    ]
+)
 SCHEMAS = {
     "anchors": ANCHORS,
     "candidates": CANDIDATES,
@@ -103,6 +114,7 @@ SCHEMAS = {
     "alternatives": ALTERNATIVES,
     "terminals": TERMINALS,
     "episodes": EPISODES,
+    "mirage_probe": MIRAGE_PROBE,
 }
 
 

@@ -85,10 +85,13 @@ def build_pool(
     spec: PoolSpec,
     root_seed: int,
     progress: Callable[[int], None] | None = None,
+    anchor_of: Callable[[Env, int, int], Anchor] | None = None,
 ) -> Pool:
     """Sample the anchors of every pool seed and their candidates.
 
-    `env_factory(pool_seed)` gives the env of one pool seed (FourRooms layouts depend on it).
+    `env_factory(pool_seed)` gives the env of one pool seed (FourRooms layouts depend on it);
+    `anchor_of(env, pool_seed, i)`, where given, supplies the anchors instead of sampling them
+    (the closed loop's first-plan probe builds candidates at its episodes' starts).
     """
     families = families_for(spec.env)
     unknown = [name for name, _ in spec.families if name not in families]
@@ -102,8 +105,13 @@ def build_pool(
         env = env_factory(pool_seed)
         for i in range(spec.anchors_per_seed):
             anchor_id = seed_index * spec.anchors_per_seed + i
-            anchor = env.sample_anchor(
-                runtime.rng(root_seed, spec.env, spec.split, pool_seed, "anchor", i), spec.split
+            anchor = (
+                anchor_of(env, pool_seed, i)
+                if anchor_of is not None
+                else env.sample_anchor(
+                    runtime.rng(root_seed, spec.env, spec.split, pool_seed, "anchor", i),
+                    spec.split,
+                )
             )
             anchors.append((pool_seed, anchor_id, anchor))
             cand_rng = runtime.rng(root_seed, spec.env, spec.split, pool_seed, "candidates", i)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from arcbench.audit.masking import masking_row, replan_rows
+from arcbench.audit.masking import enrichment_rows, masking_row, replan_rows
 from arcbench.formats import tables
 from arcbench.report.writers import TexSpec
 
@@ -32,6 +32,22 @@ def replan_k(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, A
         for e in entries
         for row in replan_rows(_episodes(e), settings["level"])
     ]
+
+
+# the paper's domain for the enrichment (PointMaze); any other env is a row beyond it
+ENRICHMENT_DOMAIN = "pointmaze"
+
+
+def enrichment(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
+    """The Mirage enrichment of rescue: per env x model, the median and quartile splits of the
+    confirmation episodes by their first-plan prior regret."""
+    rows = []
+    for e in entries:
+        probe = tables.read("mirage_probe", e["probe"]).to_pandas()
+        label = "paper domain" if e["env"] == ENRICHMENT_DOMAIN else "beyond the paper"
+        for row in enrichment_rows(_episodes(e), probe, settings["level"]):
+            rows.append({"env": e["env"], "model": e["model"], "label": label, **row})
+    return rows
 
 
 def _cells(row: dict[str, Any]) -> dict[str, str]:

@@ -23,14 +23,33 @@ def pool_seeds(wildcards):
 
 
 def masking_entries(wildcards):
-    """Every closed-loop env's episodes under the configured model."""
+    """Every closed-loop env's episodes (and first-plan probe) under the configured model."""
     return [
-        {"env": env, "model": MODEL, "episodes": path("episodes", env=env, model=MODEL)}
+        {
+            "env": env,
+            "model": MODEL,
+            "episodes": path("episodes", env=env, model=MODEL),
+            "probe": path("mirage_probe", env=env, model=MODEL),
+        }
         for env in config["closed_loop"]["envs"]
     ]
+
+
+def probe_pool(wildcards):
+    """The fixed candidates of the first-plan probe: the env's pool families and horizon."""
+    envs = config["envs"]
+    return {
+        "families": envs["families"][wildcards.env],
+        "horizon": envs["horizon"],
+        "tau": envs["useful_tau"][wildcards.env],
+    }
 
 
 def masking_inputs(wildcards):
     return [e["episodes"] for e in masking_entries(wildcards)] + [
         leakage_file("masking", env) for env in config["closed_loop"]["envs"]
     ]
+
+
+def enrichment_inputs(wildcards):
+    return masking_inputs(wildcards) + [e["probe"] for e in masking_entries(wildcards)]

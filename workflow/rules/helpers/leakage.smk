@@ -22,12 +22,13 @@ def leakage_inputs(wildcards):
             + variant_outputs()
             + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
-            + [e["episodes"] for e in masking_entries(wildcards)]
+            + [e[k] for e in masking_entries(wildcards) for k in ("episodes", "probe")]
         )
     if wildcards.model == "probe":
         return probe_outputs(wildcards.env)
     if wildcards.model == "diagnostic":
         return diagnostic_scores(wildcards.env)
-    if wildcards.model == "masking":
-        return [path("episodes", env=wildcards.env, model=MODEL)]
+    if wildcards.model == "masking":  # the planner's episodes, and its diagnostic probe
+        where = {"env": wildcards.env, "model": MODEL}
+        return [path("episodes", **where), path("mirage_probe", **where)]
     return score_outputs([wildcards.model], envs=[wildcards.env])

@@ -1,0 +1,10 @@
+"""The Mirage enrichment of rescue: rescued fraction among high- vs low-prior-Mirage episodes
+(rows: arcbench.report.masking_rows.enrichment)."""
+
+from arcbench.infra.job import job
+from arcbench.report import masking_rows
+from arcbench.report.writers import to_csv
+
+with job(snakemake) as j:
+    rows = masking_rows.enrichment(snakemake.params.entries, snakemake.params.settings)
+    j.write_bytes(snakemake.output[0], to_csv(rows))

@@ -1,0 +1,28 @@
+"""The first-plan Mirage probe of one env x model's closed-loop episodes: fixed candidates at
+each episode's start, executed for true costs and ranked by the model (a diagnostic;
+arcbench.planning.mirage)."""
+
+from arcbench.envs.registry import env_factory
+from arcbench.infra.job import job
+from arcbench.models.world_model import load_world_model
+from arcbench.planning.mirage import first_plan_probe
+from arcbench.planning.study import StudySpec
+from arcbench.runtime import configure_torch
+
+with job(snakemake) as j:
+    p = snakemake.params
+    configure_torch(j.threads, p.settings["device"])
+    model = load_world_model(
+        snakemake.input.encoder,
+        snakemake.input.predictor,
+        p.settings["official"],
+        p.settings["device"],
+    )
+    spec = StudySpec.from_params(p.study)
+    factory = env_factory(spec.env, p.env_settings)
+    table = first_plan_probe(
+        model, factory, spec, p.pool, p.seed, snakemake.wildcards.model, p.settings["batch"]
+    )
+    for seed in spec.seeds:  # release the renderers (the factory built one env per seed)
+        factory(seed).close()
+    j.write_bytes(snakemake.output[0], table)
