@@ -22,7 +22,8 @@ def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
     ).all()
     replan = pd.read_csv(work / "results/tables/replan_k.csv")
     assert set(replan["group"]) == {"sweep", "confirmation"}
-    for name in ("masking.tex", "../figures/replan_k.pdf", "../figures/replan_k.png"):
+    figures = ("replan_k.pdf", "replan_k.png", "masking_example.pdf", "masking_example.png")
+    for name in ("masking.tex", *(f"../figures/{f}" for f in figures)):
         assert (work / "results/tables" / name).stat().st_size > 0
     episodes = pd.read_parquet(work / "results/closed_loop/masking/pusht/local/episodes.parquet")
     assert set(episodes["k"]) == {1, 6} and episodes["seed"].nunique() == 2

@@ -146,7 +146,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     closed_loop = {
         "masking_episodes": closed_envs,
         **first_plan,
-        **one("masking", "replan_k", "leakage_audit_all"),
+        **one("masking", "replan_k", "leakage_audit_all", "figure_masking_example"),
     }
 
     model_tables = one(
@@ -205,7 +205,10 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "vjepa_encoder_swap", "family_decomposition", "paper_comparison"
         ),
         "src/arcbench/audit/comparison.py": one("paper_comparison"),
-        "src/arcbench/report/figures.py": {"figure": len(FIGURES), "figure_examples": 1},
+        "src/arcbench/report/figures.py": {
+            "figure": len(FIGURES),
+            **one("figure_examples", "figure_masking_example"),
+        },
         "src/arcbench/report/examples.py": one("figure_examples"),
         "src/arcbench/probe/models.py": probe_chain,
         "src/arcbench/audit/budget.py": one("cem_budget"),

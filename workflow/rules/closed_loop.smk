@@ -104,3 +104,26 @@ rule mirage_enrichment:
         settings=audit_settings,
     script:
         "../scripts/mirage_enrichment.py"
+
+
+rule figure_masking_example:
+    input:
+        episodes=path("episodes", env=config["closed_loop"]["envs"][0], model=MODEL),
+        trajectories=path(
+            "trajectories", env=config["closed_loop"]["envs"][0], model=MODEL
+        ),
+    output:
+        pdf=path("figure_pdf", figure="masking_example"),
+        png=path("figure_png", figure="masking_example"),
+    log:
+        "logs/figure_masking_example/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        # the script's imports plus the simulator it replays the episode in
+        code=fingerprint(
+            "figure_masking_example.py", ENV_MODULES[config["closed_loop"]["envs"][0]]
+        ),
+        settings=filmstrip_settings,
+    script:
+        "../scripts/figure_masking_example.py"

@@ -68,7 +68,9 @@ def table_outputs(*names):
 def all_targets():
     """Every table and figure the workflow defines; stages add theirs as they land."""
     local = MODEL == "local"
-    figures = list(FIGURES) + (["vjepa_mirage_examples"] if local else [])
+    figures = [*FIGURES, "masking_example"] + (
+        ["vjepa_mirage_examples"] if local else []
+    )
     return (
         dataset_outputs()
         + pool_outputs()

@@ -53,3 +53,14 @@ def masking_inputs(wildcards):
 
 def enrichment_inputs(wildcards):
     return masking_inputs(wildcards) + [e["probe"] for e in masking_entries(wildcards)]
+
+
+def filmstrip_settings(wildcards):
+    """The masking filmstrip: the first closed-loop env (the paper's PointMaze by default)."""
+    return {
+        "env": config["closed_loop"]["envs"][0],
+        "model": MODEL,
+        "frames": config["examples"]["frames"],
+        "size": config["examples"]["size"],
+        "env_settings": pool_env_settings(config),
+    }
