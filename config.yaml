@@ -167,7 +167,7 @@ scales:
       pusht: {trajectories: 8, length: 30}
       metaworld: {trajectories: 8, length: 30}
   default:
-    closed_loop: {seeds: [100, 101, 102], episodes: 12, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}}
+    closed_loop: {seeds: [100, 101, 102], episodes: 6, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}}
     training: {encoder_steps: 400, predictor_epochs: 6, undertraining_epochs: [1, 2, 20]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}

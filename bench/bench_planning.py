@@ -1,0 +1,61 @@
+"""Planner benchmark: candidate unrolls per second inside the CEM planner against the raw
+predictor unroll of the same samples (no rendering, no objective, no CEM bookkeeping), both
+measured here and now on the local Push-T-sized model. The ratio's goal is >= 0.9; the
+planner's overhead (everything but the unroll, within a plan) is printed against its 5% goal.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import torch
+
+from arcbench.envs.pusht import PushTEnv
+from arcbench.models.rollout import unroll
+from arcbench.planning.cem import CEMConfig, plan
+from arcbench.planning.episodes import LatentCost
+from arcbench.runtime import configure_torch
+from bench.bench_scoring import _best_rate, _model
+
+CONFIG = CEMConfig(iterations=5, samples=64, elites=8, horizon=6)  # the paper's masking budget
+
+
+def run() -> list[tuple[str, str, float, float, str]]:
+    configure_torch(torch.get_num_threads())
+    from arcbench.infra.config import load_yaml
+
+    model, env = _model(load_yaml("config.yaml")), PushTEnv()
+    anchor = env.sample_anchor(np.random.default_rng(0), "test")
+    cost = LatentCost(model, env, anchor.goal, "official_l2")
+    cost.observe(np.asarray(anchor.start))
+    unrolls = CONFIG.iterations * CONFIG.samples
+    action_dim = env.action_dim * env.frameskip
+
+    def one_plan() -> None:
+        plan(cost, CONFIG.horizon, action_dim, CONFIG, torch.Generator().manual_seed(0), 1)
+
+    actions = torch.randn(CONFIG.horizon, CONFIG.samples, action_dim)
+    v = cost.ctx_v.expand(CONFIG.samples, -1, -1)
+    p = cost.ctx_p.expand(CONFIG.samples, -1, -1)
+
+    @torch.inference_mode()
+    def raw_unrolls() -> None:
+        for _ in range(CONFIG.iterations):
+            unroll(model.predictor, v, p, actions, model.ctxt_window)
+
+    ours, raw = _best_rate(unrolls, one_plan), _best_rate(unrolls, raw_unrolls)
+    overhead = 1.0 - ours / raw
+    start = time.perf_counter()
+    one_plan()
+    per_plan = time.perf_counter() - start
+    return [
+        ("planner (CEM) unrolls", "unrolls/s", ours, raw, "vs raw predictor unroll (goal >= 0.9)"),
+        (
+            "planner overhead within a plan",
+            "%",
+            100 * max(overhead, 0.0),
+            5.0,
+            f"goal <= 5%; one plan {per_plan:.2f} s ({unrolls} unrolls)",
+        ),
+    ]
