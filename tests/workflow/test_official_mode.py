@@ -65,11 +65,28 @@ def test_official_scoring_on_released_layouts(tmp_path: Path) -> None:
             },
         },
         "scoring": {"envs": ["pusht"]},
+        # the closed loop on the released layout with a tiny planner: one episode at k = 6
+        "closed_loop": {"envs": ["pusht"]},
+        "scales": {
+            "smoke": {
+                "closed_loop": {
+                    "seeds": [100],
+                    "episodes": 1,
+                    "sweep_ks": [6],
+                    "planner": {"iterations": 2, "samples": 4, "elites": 2, "horizon": 6},
+                }
+            }
+        },
     }
     wf = Workflow(repo=REPO, workdir=tmp_path / "work", overlay=overlay)
     wf.workdir.mkdir()
     target = "results/scores/pusht/test/official/official_l2.parquet"
-    wf.snakemake(target)
+    episodes = "results/closed_loop/masking/pusht/official/episodes.parquet"
+    wf.snakemake(target, episodes)
+    run = pq.read_table(wf.workdir / episodes).to_pylist()
+    assert [(r["model"], r["k"], r["plans"], r["planner_queries"]) for r in run] == [
+        ("official", 6, 1, 8)
+    ]
     table = pq.read_table(wf.workdir / target)
     meta = {k.decode(): v.decode() for k, v in table.schema.metadata.items()}
     assert meta["model_source"] == "official release" and meta["scorer_class"] == "deployable"
