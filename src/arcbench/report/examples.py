@@ -21,7 +21,7 @@ from arcbench.audit import metrics
 from arcbench.envs.registry import env_factory
 from arcbench.formats import tables
 from arcbench.infra.errors import ArcbenchError
-from arcbench.report.figures import ENV_NAMES
+from arcbench.report.figures import ENV_NAMES, frame_strips
 
 REPLAY_TOLERANCE = 1e-6
 
@@ -123,16 +123,8 @@ def draw(examples: list[Example], model: str) -> Figure:
     for panel, ex in zip(panels, examples, strict=True):
         axes = panel.subplots(2, n_frames + 1)
         rows = (("latent pick", ex.picked, ex.picked_cost), ("best", ex.best, ex.best_cost))
-        for r, (what, cand, cost) in enumerate(rows):
-            for c in range(n_frames + 1):
-                ax = axes[r, c]
-                ax.imshow(ex.frames[r, c] if c < n_frames else ex.goal)
-                ax.set_xticks([])
-                ax.set_yticks([])
-                if r == 0:
-                    ax.set_title("goal" if c == n_frames else f"step {ex.steps[c]}")
-            axes[r, 0].set_ylabel(f"{what}\ncand {cand}\ncost {cost:.3f}")
-            axes[r, n_frames].set_visible(r == 0)
+        labels = [f"{what}\ncand {cand}\ncost {cost:.3f}" for what, cand, cost in rows]
+        frame_strips(axes, ex.frames, ex.goal, ex.steps, labels)
         verdict = "" if ex.picked_cost > ex.best_cost else "; no misranked anchor: the pick is best"
         panel.suptitle(f"{ENV_NAMES.get(ex.env, ex.env)}, anchor {ex.anchor_id} ({model}{verdict})")
     return fig

@@ -181,6 +181,28 @@ def replan_k(frame: pd.DataFrame) -> Figure:
     return fig
 
 
+def frame_strips(
+    axes: np.ndarray,
+    frames: np.ndarray,
+    goal: np.ndarray,
+    steps: Sequence[int],
+    labels: Sequence[str],
+) -> None:
+    """Rows of frames [R, n, H, W, 3] on a [R, n + 1] grid of axes, the goal image in the last
+    column of the first row, steps as column titles and `labels` as row labels."""
+    n = frames.shape[1]
+    for r, label in enumerate(labels):
+        for c in range(n + 1):
+            ax = axes[r, c]
+            ax.imshow(frames[r, c] if c < n else goal)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            if r == 0:
+                ax.set_title("goal" if c == n else f"step {steps[c]}")
+        axes[r, 0].set_ylabel(label)
+        axes[r, n].set_visible(r == 0)
+
+
 def render(fig: Figure) -> tuple[bytes, bytes]:
     """(PDF, PNG) bytes of a figure with no creation date or software string: same figure, same
     bytes."""

@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from arcbench.envs.base import Env
 from arcbench.infra.errors import ArcbenchError
 from arcbench.planning.episodes import replay
-from arcbench.report.figures import ENV_NAMES
+from arcbench.report.figures import ENV_NAMES, frame_strips
 
 
 @dataclass(frozen=True)
@@ -83,17 +83,11 @@ def draw(strip: Filmstrip, model: str) -> Figure:
     n = strip.frames.shape[1]
     fig = Figure(figsize=(1.6 * (n + 1), 3.9), layout="constrained")
     axes = fig.subplots(2, n + 1)
-    for r, (k, success, cost) in enumerate(strip.rows):
-        for c in range(n + 1):
-            ax = axes[r, c]
-            ax.imshow(strip.frames[r, c] if c < n else strip.goal)
-            ax.set_xticks([])
-            ax.set_yticks([])
-            if r == 0:
-                ax.set_title("goal" if c == n else f"step {strip.steps[c]}")
-        verdict = "success" if success else "failure"
-        axes[r, 0].set_ylabel(f"k={k}\n{verdict}\ncost {cost:.3f}")
-        axes[r, n].set_visible(r == 0)
+    labels = [
+        f"k={k}\n{'success' if success else 'failure'}\ncost {cost:.3f}"
+        for k, success, cost in strip.rows
+    ]
+    frame_strips(axes, strip.frames, strip.goal, strip.steps, labels)
     what = (
         "a rescued episode" if strip.rescued else "no rescued episode: the largest k6-k1 cost gap"
     )
