@@ -65,7 +65,7 @@ def mcnemar_exact(b: int, c: int) -> float:
 def wilson_interval(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     """Wilson score interval for k successes out of n."""
     lo, hi = proportion_confint(k, n, alpha=1 - level, method="wilson")
-    return float(lo), float(hi)
+    return max(0.0, float(lo)), min(1.0, float(hi))  # the formula's rounding can leave 3e-17
 
 
 def seeds_positive(
