@@ -64,7 +64,8 @@ def test_prov_of_a_non_artifact_exits_2(smoke: Workflow) -> None:
 
 def test_every_figure_is_built_from_its_table(smoke: Workflow) -> None:
     built = {p.stem for p in (smoke.workdir / "results" / "figures").glob("*.png")}
-    assert built == {*FIGURES, "vjepa_mirage_examples"}  # the workflow's list is the module's
+    # the workflow's list is the module's, plus the two filmstrips drawn from replays
+    assert built == {*FIGURES, "vjepa_mirage_examples", "masking_example"}
     for name in FIGURES:
         proc = smoke.arcbench("prov", f"results/figures/{name}.pdf", "--json")
         assert proc.returncode == 0, proc.stderr
@@ -142,11 +143,16 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     def one(*names: str) -> dict[str, int]:
         return {name: 1 for name in names}
 
-    first_plan = {"mirage_probe": closed_envs, "mirage_enrichment": 1}
+    # the first-plan probe, and what reads its leakage audit
+    first_plan = {
+        "mirage_probe": closed_envs,
+        **one("mirage_enrichment", "masking", "replan_k", "paper_comparison"),
+    }
     closed_loop = {
         "masking_episodes": closed_envs,
         **first_plan,
         **one("masking", "replan_k", "leakage_audit_all", "figure_masking_example"),
+        "paper_comparison": 1,  # it reads Table 6 and the enrichment
     }
 
     model_tables = one(
@@ -281,7 +287,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "leakage_audit": closed_envs,
             "leakage_audit_all": 1,
         },
-        "src/arcbench/audit/masking.py": one("masking", "replan_k", "mirage_enrichment"),
+        "src/arcbench/audit/masking.py": one(
+            "masking", "replan_k", "mirage_enrichment", "paper_comparison"
+        ),
     }
     for module, expected in cases.items():
         redrawn = sum(name in expected for name in FIGURES)  # a figure reruns with its table
