@@ -50,6 +50,7 @@ def run() -> list[tuple[str, str, float, float, str]]:
     one_plan()
     per_plan = time.perf_counter() - start
     return [
+        *batching_rows(),
         ("planner (CEM) unrolls", "unrolls/s", ours, raw, "vs raw predictor unroll (goal >= 0.9)"),
         (
             "planner overhead within a plan",
@@ -58,4 +59,34 @@ def run() -> list[tuple[str, str, float, float, str]]:
             5.0,
             f"goal <= 5%; one plan {per_plan:.2f} s ({unrolls} unrolls)",
         ),
+    ]
+
+
+def batching_rows() -> list[tuple[str, str, float, float, str]]:
+    """Whether unrolling several episodes' samples in one call is faster: unrolls/s of one
+    episode's 64 samples per call against three episodes' 192 in one call."""
+    from arcbench.infra.config import load_yaml
+
+    model = _model(load_yaml("config.yaml"))
+    c = model.predictor.config
+    rates = {}
+    for n in (CONFIG.samples, 3 * CONFIG.samples):
+        v = torch.randn(n, model.tokens, c.enc_dim)
+        p = torch.randn(n, model.tokens, c.proprio_emb_dim)
+        a = torch.randn(CONFIG.horizon, n, c.action_dim)
+
+        @torch.inference_mode()
+        def call(v=v, p=p, a=a) -> None:
+            unroll(model.predictor, v, p, a, model.ctxt_window)
+
+        rates[n] = _best_rate(n, call)
+    one, three = rates[CONFIG.samples], rates[3 * CONFIG.samples]
+    return [
+        (
+            "3 episodes' samples in one unroll",
+            "unrolls/s",
+            three,
+            one,
+            "vs one episode's 64 per call (ratio > 1: batching episodes pays)",
+        )
     ]

@@ -39,6 +39,7 @@ def test_replan_rows_sweep_the_first_seed_and_pool_the_extremes() -> None:
     rows = replan_rows(_episodes(), 0.95)
     sweep = [r for r in rows if r["group"] == "sweep"]
     assert [r["k"] for r in sweep] == [1, 2, 6] and all(r["seeds"] == 1 for r in sweep)
+    assert [r["key"] for r in sweep] == ["sweep k=1", "sweep k=2", "sweep k=6"]  # comparison keys
     confirm = {r["k"]: r for r in rows if r["group"] == "confirmation"}
     assert set(confirm) == {1, 6} and confirm[1]["successes"] == 6 and confirm[1]["episodes"] == 10
     assert confirm[1]["wilson_low"] < 0.6 < confirm[1]["wilson_high"]

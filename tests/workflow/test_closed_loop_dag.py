@@ -42,6 +42,14 @@ def test_the_mirage_enrichment_is_built_and_labelled(smoke: Workflow) -> None:
     assert (table["ratio_ci_low"] > 0).all()  # zero cells still give a finite interval
 
 
+def test_the_paper_comparison_holds_the_closed_loop_cells(smoke: Workflow) -> None:
+    cells = pd.read_csv(smoke.workdir / "results/tables/paper_comparison.csv")
+    closed = cells[cells["table"].isin(["masking", "replan_k", "mirage_enrichment"])]
+    assert len(closed) == 18 + 4 + 5
+    sweep = closed[(closed["table"] == "replan_k") & (closed["row"] == "sweep k=1")]
+    assert set(sweep["env"]) == {"pointmaze", "pusht"} and sweep["ours"].notna().all()
+
+
 def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
     for env in ("pointmaze", "pusht"):
         report = json.loads(

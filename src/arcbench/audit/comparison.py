@@ -13,7 +13,7 @@ import pandas as pd
 from arcbench.infra.errors import ArcbenchError
 
 PAPER_COLUMNS = ("table", "paper_source", "env", "row", "metric", "paper_value", "paper_model")
-ROW_KEYS = ("backbone", "scorer", "method", "split")
+ROW_KEYS = ("backbone", "scorer", "method", "split", "key")
 
 
 def read_paper(path: str) -> pd.DataFrame:

@@ -72,6 +72,7 @@ def replan_rows(frame: pd.DataFrame, level: float) -> list[dict[str, Any]]:
             lo, hi = stats.wilson_interval(s, n, level)
             rows.append(
                 {
+                    "key": f"{group} k={int(k)}",  # the paper comparison's row key
                     "group": group,
                     "k": int(k),
                     "seeds": int(runs["seed"].nunique()),
