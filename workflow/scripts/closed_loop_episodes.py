@@ -22,7 +22,7 @@ with job(snakemake) as j:
     )
     env = make_env(spec.env, p.env_settings)
     with tqdm(total=len(spec.runs()), desc=f"{spec.env} episodes", mininterval=5.0) as bar:
-        done, _ = run_study(model, env, spec, p.seed, bar.update)
+        done = run_study(model, env, spec, p.seed, bar.update)
     env.close()
     table, trajectories = episode_tables(spec.env, snakemake.wildcards.model, done)
     j.write_bytes(snakemake.output.episodes, table)

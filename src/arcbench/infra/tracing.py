@@ -26,7 +26,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -123,16 +123,20 @@ class Places:
     store: Store
     code: tuple[Path, ...] = ()
     temp: Path = field(default_factory=lambda: Path(tempfile.gettempdir()).resolve())
+    system: tuple[Path, ...] = field(default_factory=lambda: _system_dirs())
 
-    def system(self) -> tuple[Path, ...]:
-        prefixes = {sys.prefix, sys.base_prefix, sys.exec_prefix, *map(str, _site_dirs())}
-        caches = [Path(os.environ.get("MESA_SHADER_CACHE_DIR", _CACHE / "mesa_shader_cache"))]
-        caches.append(_CACHE / "fontconfig")  # the renderers' and fonts' own caches
-        return (
-            tuple(Path(p).resolve() for p in sorted(prefixes))
-            + tuple(map(Path, _SYSTEM_DIRS))
-            + tuple(c.resolve() for c in caches)
-        )
+
+def _system_dirs() -> tuple[Path, ...]:
+    """The interpreter's prefixes and site dirs, the OS folders and the renderers' caches,
+    resolved once per trace (every opened file is checked against them)."""
+    prefixes = {sys.prefix, sys.base_prefix, sys.exec_prefix, *map(str, _site_dirs())}
+    caches = [Path(os.environ.get("MESA_SHADER_CACHE_DIR", _CACHE / "mesa_shader_cache"))]
+    caches.append(_CACHE / "fontconfig")  # the renderers' and fonts' own caches
+    return (
+        tuple(Path(p).resolve() for p in sorted(prefixes))
+        + tuple(map(Path, _SYSTEM_DIRS))
+        + tuple(c.resolve() for c in caches)
+    )
 
 
 def _site_dirs() -> list[str]:
@@ -158,7 +162,7 @@ def _place(path: Path, places: Places, own: set[str]) -> str | None:
     """The class of a file that is not a results/resources artifact or a store object, or None
     for what is not the job's read at all (its own outputs' temp files)."""
     store_root = places.store.root.resolve()
-    if _under(path, places.system()):
+    if _under(path, places.system):
         return "system"
     if path.is_relative_to(store_root):
         rel = path.relative_to(store_root).parts
@@ -189,7 +193,7 @@ def resolve(
     audit can recognise copied bytes). The job's own outputs (read back when they are stored;
     `own` holds their paths and hashes) are left out, as are directories."""
     workdir, objects = places.workdir.resolve(), (places.store.root / "objects").resolve()
-    places = Places(workdir, places.store, tuple(p.resolve() for p in places.code), places.temp)
+    places = replace(places, workdir=workdir, code=tuple(p.resolve() for p in places.code))
     own = set(own)
     entries: list[dict[str, Any]] = []
     for raw in paths:

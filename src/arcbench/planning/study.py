@@ -81,8 +81,8 @@ def run_study(
     spec: StudySpec,
     root_seed: int,
     progress: Callable[[int], object] | None = None,
-) -> tuple[list[tuple[int, int, int, Anchor, Episode]], int]:
-    """Every episode of the study, with its anchor; and the anchors' count."""
+) -> list[tuple[int, int, int, Anchor, Episode]]:
+    """Every episode of the study as (seed, episode, k, anchor, result)."""
     anchors = {
         (seed, i): episode_anchor(env, root_seed, seed, i)
         for seed in spec.seeds
@@ -97,7 +97,7 @@ def run_study(
         done.append((seed, episode, k, anchor, result))
         if progress is not None:
             progress(1)
-    return done, len(anchors)
+    return done
 
 
 def episode_tables(

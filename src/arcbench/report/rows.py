@@ -102,10 +102,7 @@ TOPOLOGY_STRESS = TexSpec(
 )
 
 UNDERTRAINING_MEANS = {
-    "mean_top1_regret": "top1_regret",
-    "wrong_rate": "wrong",
-    "hit@1": "hit@1",
-    "hit@3": "hit@3",
+    k: metrics.RANK_MEANS[k] for k in ("mean_top1_regret", "wrong_rate", "hit@1", "hit@3")
 }
 
 
