@@ -14,6 +14,7 @@ from typing import Any
 
 import yaml
 
+from arcbench.infra.environment import REPO_ROOT
 from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.gc import gc
 from arcbench.infra.lineage import format_dot, format_tree, lineage
@@ -99,9 +100,8 @@ def cmd_lock_issue(args: argparse.Namespace) -> int:
     from arcbench.pools import locks
     from arcbench.pools.candidates import env_settings, make_pool, spec_from_config
 
-    repo = Path(__file__).resolve().parents[2]
     config = load_config(
-        [args.config, *args.configfile], repo / "workflow" / "schemas" / "config.schema.yaml"
+        [args.config, *args.configfile], REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
     )
     if args.scale:
         config["scale"] = args.scale

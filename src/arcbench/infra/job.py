@@ -19,7 +19,7 @@ from typing import Any, BinaryIO
 
 from arcbench.infra import tracing
 from arcbench.infra.atomicio import atomic_writer
-from arcbench.infra.environment import git_state, lock_hash, now, package_versions
+from arcbench.infra.environment import REPO_ROOT, git_state, lock_hash, now, package_versions
 from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.logcapture import capture_log
 from arcbench.infra.records import RECORD_SCHEMA, Records
@@ -27,8 +27,7 @@ from arcbench.infra.store import Store, resolve_root, sha256_file
 
 # the code a job may read: the arcbench package and the checkout's workflow (scripts, rules,
 # schemas, data) - not the rest of the checkout, where a copied artifact could hide
-_CHECKOUT = Path(__file__).resolve().parents[3]
-CODE = (_CHECKOUT / "src", _CHECKOUT / "workflow")
+CODE = (REPO_ROOT / "src", REPO_ROOT / "workflow")
 
 
 @dataclass
