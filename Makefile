@@ -7,9 +7,24 @@ STAMP := $(VENV)/.installed
 TARGET ?= results/tables/official_audits.csv
 PIP_QUIET := --quiet --disable-pip-version-check --no-input
 
-.PHONY: run test bench lock lint venv
+.PHONY: run test bench lock lint venv sysdeps
 
 venv: $(STAMP)
+
+# System packages the workflow and tests need, by the command that must exist: strace (the
+# leakage audit traces scorer jobs). Installed with apt-get when missing and this user can
+# (root, or password-less sudo); otherwise set-up stops here naming the exact command.
+SYSDEPS := strace
+sysdeps:
+	@missing=""; for p in $(SYSDEPS); do command -v $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" -eq 0 ]; then SUDO=""; elif sudo -n true 2>/dev/null; then SUDO="sudo -n"; \
+	  else echo "set-up: missing system packages:$$missing; install them with: sudo apt-get install -y$$missing" >&2; exit 1; fi; \
+	  command -v apt-get >/dev/null 2>&1 || { echo "set-up: missing system packages:$$missing and no apt-get here; install them with your package manager" >&2; exit 1; }; \
+	  echo "set-up: installing$$missing with apt-get"; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq$$missing \
+	    || { echo "set-up: apt-get could not install$$missing; run: sudo apt-get install -y$$missing" >&2; exit 1; }; \
+	fi
 
 # --no-deps: the lock is the complete, resolved set, so pip must not resolve again
 # (and can never pull a CUDA build of torch behind our back).
@@ -21,10 +36,10 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -c "import arcbench, torch, snakemake; assert torch.__version__.startswith('2.13.0'), torch.__version__"
 	touch $(STAMP)
 
-run: $(STAMP)
+run: sysdeps $(STAMP)
 	$(BIN)/snakemake --cores all $(TARGET)
 
-test: $(STAMP)
+test: sysdeps $(STAMP)
 	$(BIN)/pytest
 
 bench: $(STAMP)
