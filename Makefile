@@ -42,8 +42,22 @@ run: sysdeps $(STAMP)
 test: sysdeps $(STAMP)
 	$(BIN)/pytest
 
-bench: $(STAMP)
+# The planner's peer benchmark runs in a venv of its own: our lock plus the peer package,
+# both with --no-deps (the peer's declared dependencies would pull a CUDA torch).
+BENCH_VENV := .bench-venv
+BENCH_STAMP := $(BENCH_VENV)/.installed
+$(BENCH_STAMP): environment.lock bench/peer-requirements.txt pyproject.toml
+	rm -rf $(BENCH_VENV)
+	$(PYTHON) -m venv $(BENCH_VENV)
+	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps -r environment.lock 2>&1 | grep -v "is ignored: it is neither" || true
+	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps -r bench/peer-requirements.txt 2>&1 | grep -v "is ignored: it is neither" || true
+	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps --no-build-isolation -e . 2>&1 | grep -v "is ignored: it is neither" || true
+	$(BENCH_VENV)/bin/python -c "import importlib.util as u, torch; assert u.find_spec('stable_worldmodel'), 'no stable-worldmodel'; assert torch.__version__.startswith('2.13.0'), torch.__version__"
+	touch $(BENCH_STAMP)
+
+bench: $(STAMP) $(BENCH_STAMP)
 	$(BIN)/python -m bench
+	$(BENCH_VENV)/bin/python -m bench.peer_cem
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench workflow/scripts

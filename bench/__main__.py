@@ -16,10 +16,15 @@ def main() -> int:
             continue
         module = importlib.import_module(f"bench.{info.name}")
         rows.extend(module.run())
+    print_rows(rows)
+    return 0
+
+
+def print_rows(rows: list[tuple[str, str, float, float, str]]) -> None:
+    """One table: each benchmark's rate, the limit it is measured against, and their ratio."""
     print(f"{'benchmark':<38} {'ours':>14} {'raw limit':>14} {'ratio':>7}  unit")
     for name, unit, ours, raw, note in rows:
         print(f"{name:<38} {ours:>14.1f} {raw:>14.1f} {ours / raw:>7.3f}  {unit} {note}")
-    return 0
 
 
 if __name__ == "__main__":

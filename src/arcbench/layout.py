@@ -38,6 +38,7 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "episodes": ("episodes", "results/closed_loop/masking/{env}/{model}/episodes.parquet"),
     "trajectories": ("episodes", "results/closed_loop/masking/{env}/{model}/trajectories.npz"),
     "mirage_probe": ("episodes", "results/closed_loop/masking/{env}/{model}/mirage_probe.parquet"),
+    "diagnosis": ("episodes", "results/closed_loop/diagnosis/{env}/{model}/episodes.parquet"),
     "reproducibility": ("audit", "results/audits/reproducibility.json"),
     "leakage": ("audit", "results/audits/leakage/{model}/{env}.json"),
     "leakage_all": ("audit", "results/audits/leakage.json"),

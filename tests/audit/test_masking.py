@@ -7,7 +7,13 @@ import pandas as pd
 import pytest
 from scipy import stats as sstats
 
-from arcbench.audit.masking import enrichment_rows, masking_row, replan_rows, rescue_ratio
+from arcbench.audit.masking import (
+    diagnosis_rows,
+    enrichment_rows,
+    masking_row,
+    replan_rows,
+    rescue_ratio,
+)
 
 
 def _episodes() -> pd.DataFrame:
@@ -69,3 +75,25 @@ def test_enrichment_splits_episodes_by_prior_regret() -> None:
     assert (median["high_rescued"], median["low_rescued"]) == (5, 0)
     assert median["regret_rescued"] == pytest.approx(0.7)
     assert quartile["high_n"] == 3 and quartile["low_n"] == 3
+
+
+def test_diagnosis_rows_by_hand() -> None:
+    """One row per objective x budget x k: successes with their Wilson interval, and the
+    median and minimum final cost."""
+    frame = pd.DataFrame(
+        {
+            "objective": ["simulator"] * 3 + ["official_l2"] * 3,
+            "budget": ["masking"] * 6,
+            "k": [1] * 6,
+            "iterations": [5] * 6,
+            "samples": [64] * 6,
+            "elites": [8] * 6,
+            "success": [True, True, False, False, False, False],
+            "final_cost": [0.1, 0.2, 0.9, 1.0, 2.0, 3.0],
+        }
+    )
+    oracle, model = sorted(diagnosis_rows(frame, 0.95), key=lambda r: r["objective"] != "simulator")
+    assert (oracle["successes"], oracle["episodes"], model["successes"]) == (2, 3, 0)
+    assert oracle["median_final_cost"] == 0.2 and model["min_final_cost"] == 1.0
+    lo, hi = sstats.binomtest(2, 3).proportion_ci(0.95, method="wilson")
+    assert (oracle["wilson_low"], oracle["wilson_high"]) == pytest.approx((lo, hi))

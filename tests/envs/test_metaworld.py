@@ -63,6 +63,18 @@ def test_success_is_metaworlds_own_flag(env: MetaWorldEnv) -> None:
     assert env.true_cost(anchor.goal[None], anchor.goal[None])[0] == 0.0
 
 
+def test_episode_goal_is_the_experts_state_after_the_episode(env: MetaWorldEnv) -> None:
+    """The official mw-reach-wall route: the goal is where the noiseless scripted expert is
+    after the episode's 100 env steps from the same start (and it succeeds there)."""
+    anchor = env.episode_anchor(np.random.default_rng(4), 100)
+    assert anchor.goal_actions is not None and anchor.goal_actions.shape == (100, 4)
+    again = env.expert(anchor.start, 100, np.random.default_rng(0), noise=0.0)
+    np.testing.assert_array_equal(again, anchor.goal_actions)
+    replayed = env.rollout(anchor.start[None], again[None])[0, -1]
+    assert replayed.tobytes() == anchor.goal.tobytes()
+    assert env.success(anchor.goal[None], anchor.goal[None])[0]
+
+
 def test_render(env: MetaWorldEnv) -> None:
     rng = np.random.default_rng(3)
     anchor = env.sample_anchor(rng, "test")

@@ -36,7 +36,9 @@ def test_each_iteration_matches_a_hand_computation() -> None:
     for it in range(2):
         samples = mean[:, None] + std[:, None] * torch.randn(3, 6, 2, generator=gen)
         samples[:, 0] = mean
-        assert torch.equal(seen[it], samples) and torch.equal(seen[it][:, 0], mean)
+        # the planner fuses mean + std * noise (one rounding): equal to float32 precision
+        assert torch.allclose(seen[it], samples, rtol=0, atol=1e-6)
+        assert torch.allclose(seen[it][:, 0], mean, rtol=0, atol=1e-6)
         elite = samples[:, torch.argsort(_quadratic(samples))[:3]]
         mean, std = elite.mean(dim=1), elite.std(dim=1, unbiased=True)
     assert got.shape == (2, 2) and torch.allclose(got, mean[:2])

@@ -5,28 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import torch
+from tiny import tiny_model
 
 from arcbench.envs.wall import WallEnv
-from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
-from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
-from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig, PlanningError
 from arcbench.planning.episodes import noise_seed, replay, run_episode
 from arcbench.runtime import rng
-
-
-def _model() -> WorldModel:
-    torch.manual_seed(0)
-    enc = DinoVisionTransformer(
-        ViTConfig(img_size=32, patch_size=8, embed_dim=16, depth=1, num_heads=2)
-    )
-    cfg = AdaLNConfig(enc_dim=16, pred_dim=16, proprio_emb_dim=8, action_dim=10, proprio_dim=2,
-                      depth=1, num_heads=2, grid=(4, 4))  # fmt: skip
-    stats = {"action_mean": [0.0] * 10, "action_std": [0.5] * 10, "proprio_mean": [32.0, 32.0],
-             "proprio_std": [16.0, 16.0], "frameskip": 5}  # fmt: skip
-    return WorldModel(enc, AdaLNPredictor(cfg), ProprioEncoder(2, 8), stats, image_size=32)
-
 
 CONFIG = CEMConfig(iterations=2, samples=8, elites=3, horizon=4)
 
@@ -34,7 +18,7 @@ CONFIG = CEMConfig(iterations=2, samples=8, elites=3, horizon=4)
 @pytest.fixture(scope="module")
 def setup() -> tuple:
     env = WallEnv()
-    return _model(), env, env.sample_anchor(rng(0, "episodes", 0), "test")
+    return tiny_model(), env, env.sample_anchor(rng(0, "episodes", 0), "test")
 
 
 @pytest.mark.parametrize(("k", "plan_steps"), [(4, (20, 10)), (1, (5,) * 6), (3, (15, 15))])

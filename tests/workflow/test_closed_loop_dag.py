@@ -10,13 +10,18 @@ import pytest
 from conftest import Workflow
 
 pytestmark = pytest.mark.smoke
+CLOSED_ENVS = ("pointmaze", "pusht", "wall", "metaworld")
 
 
 def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
     work = smoke.workdir
     masking = pd.read_csv(work / "results/tables/masking.csv")
-    assert set(masking["env"]) == {"pointmaze", "pusht"}
-    assert (masking["query_ratio"] == 6.0).all()  # six plans at k=1 for one at k=6
+    assert set(masking["env"]) == set(CLOSED_ENVS)
+    ratio = dict(zip(masking["env"], masking["query_ratio"], strict=True))
+    # six plans at k=1 for one at k=6 in 30 steps; MetaWorld's 100 steps: 20 plans for 4
+    assert ratio == {"pointmaze": 6.0, "pusht": 6.0, "wall": 6.0, "metaworld": 5.0}
+    labels = dict(zip(masking["env"], masking["label"], strict=True))
+    assert labels["pusht"] == "paper domain" and labels["metaworld"] == "beyond the paper"
     assert (
         (masking["discordant_k1_only"] + masking["discordant_k6_only"]) <= masking["pairs"]
     ).all()
@@ -50,8 +55,37 @@ def test_the_paper_comparison_holds_the_closed_loop_cells(smoke: Workflow) -> No
     assert set(sweep["env"]) == {"pointmaze", "pusht"} and sweep["ours"].notna().all()
 
 
-def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
+def test_metaworld_episodes_follow_the_official_route(smoke: Workflow) -> None:
+    """100 env steps; the goal is the scripted expert's state after them from the same start."""
+    work = smoke.workdir / "results/closed_loop/masking/metaworld/local"
+    episodes = pd.read_parquet(work / "episodes.parquet")
+    assert {sum(s) for s in episodes["plan_steps"]} == {100}
+    plans = dict(zip(episodes["k"], episodes["plans"], strict=False))
+    assert plans == {1: 20, 6: 4}  # L = min(6, chunks left): 6+6+6+2 chunks at k=6
+
+
+def test_the_planning_diagnosis_replans_the_masking_episodes(smoke: Workflow) -> None:
+    """The model rows at the masking budget are the masking study's own episodes, re-run; the
+    oracle (simulator cost) and the official budget are rows beside them."""
+    table = pd.read_csv(smoke.workdir / "results/tables/planning_diagnosis.csv")
+    assert set(table["objective"]) == {"official_l2", "simulator"}
+    assert set(zip(table["budget"], table["k"], strict=True)) == {
+        ("masking", 1), ("masking", 6), ("official", 6)
+    }  # fmt: skip
     for env in ("pointmaze", "pusht"):
+        base = smoke.workdir / "results/closed_loop"
+        rerun = pd.read_parquet(base / f"diagnosis/{env}/local/episodes.parquet")
+        rerun = rerun[(rerun["objective"] == "official_l2") & (rerun["budget"] == "masking")]
+        episodes = pd.read_parquet(base / f"masking/{env}/local/episodes.parquet")
+        keys = ["seed", "episode", "k"]
+        both = rerun.merge(episodes, on=keys, suffixes=("_rerun", ""))
+        assert len(both) == len(rerun) > 0
+        assert (both["final_cost_rerun"] == both["final_cost"]).all()
+        assert (both["success_rerun"] == both["success"]).all()
+
+
+def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
+    for env in CLOSED_ENVS:
         report = json.loads(
             (smoke.workdir / f"results/audits/leakage/masking/{env}.json").read_text()
         )
@@ -66,7 +100,7 @@ def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
         assert report["diagnostic_tables"] == [probe]  # reads executed costs by design
 
 
-@pytest.mark.parametrize("env", ["pointmaze", "pusht"])
+@pytest.mark.parametrize("env", CLOSED_ENVS)
 def test_every_stored_episode_replays_exactly(smoke: Workflow, env: str) -> None:
     proc = smoke.arcbench("replay", "--env", env, "--config", str(smoke.repo / "config.yaml"))
     assert proc.returncode == 0, proc.stderr

@@ -148,8 +148,13 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "mirage_probe": closed_envs,
         **one("mirage_enrichment", "masking", "replan_k", "paper_comparison"),
     }
+    diagnosis = {  # the planning diagnosis re-plans episodes through the same code
+        "planning_diagnosis": len(config["closed_loop"]["diagnosis_envs"]),
+        "planning_diagnosis_table": 1,
+    }
     closed_loop = {
         "masking_episodes": closed_envs,
+        **diagnosis,
         **first_plan,
         **one("masking", "replan_k", "leakage_audit_all", "figure_masking_example"),
         "paper_comparison": 1,  # it reads Table 6 and the enrichment
@@ -256,8 +261,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "candidate_pool": n_pools["wall"],
             "candidate_costs": n_pools["wall"],
             "probe_features": n_pools["wall"],
-            "leakage_audit": 2,  # local/wall, probe/wall
+            "leakage_audit": 3,  # local/wall, probe/wall, masking/wall
             **one("dataset", "train_encoder", "train_predictor", "score", "reproducibility"),
+            **one("masking_episodes", "mirage_probe", "masking", "replan_k", "mirage_enrichment"),
             **one("probe_select", "probe_evaluate", "leakage_audit_all", "maze_mirage"),
             **one("probe_reruns", "cem_budget", "repair_table", "selection_audit"),
             **one("paper_comparison"),
@@ -288,7 +294,11 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "leakage_audit_all": 1,
         },
         "src/arcbench/audit/masking.py": one(
-            "masking", "replan_k", "mirage_enrichment", "paper_comparison"
+            "masking",
+            "replan_k",
+            "mirage_enrichment",
+            "paper_comparison",
+            "planning_diagnosis_table",
         ),
     }
     for module, expected in cases.items():

@@ -71,7 +71,7 @@ def test_official_scoring_on_released_layouts(tmp_path: Path) -> None:
             "smoke": {
                 "closed_loop": {
                     "seeds": [100],
-                    "episodes": 1,
+                    "episodes": {"pusht": 1},
                     "sweep_ks": [6],
                     "planner": {"iterations": 2, "samples": 4, "elites": 2, "horizon": 6},
                 }

@@ -127,3 +127,44 @@ rule figure_masking_example:
         settings=filmstrip_settings,
     script:
         "../scripts/figure_masking_example.py"
+
+
+rule planning_diagnosis:
+    input:
+        unpack(model_files),
+    output:
+        P.diagnosis,
+    log:
+        "logs/planning_diagnosis/{env}/{model}.log",
+    benchmark:
+        "benchmarks/planning_diagnosis/{env}/{model}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["score"]
+    params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
+        code=env_fingerprint("planning_diagnosis.py"),
+        study=study_spec,
+        diagnosis=diagnosis_settings,
+        settings=score_settings,
+        env_settings=env_settings,
+        seed=config["seed"],
+    script:
+        "../scripts/planning_diagnosis.py"
+
+
+rule planning_diagnosis_table:
+    input:
+        lambda wildcards: [e["diagnosis"] for e in diagnosis_entries(wildcards)],
+    output:
+        **table_files("planning_diagnosis"),
+    log:
+        "logs/planning_diagnosis_table/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("planning_diagnosis_table.py"),
+        entries=diagnosis_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/planning_diagnosis_table.py"

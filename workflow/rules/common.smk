@@ -17,6 +17,7 @@ try:
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint
     from arcbench.models.official import official_arch, official_data_stats
+    from arcbench.planning.study import study_params
     from arcbench.pools.candidates import env_settings as pool_env_settings
     from arcbench.pools.candidates import spec_from_config
 except ImportError as err:
@@ -36,6 +37,10 @@ try:
         (env, split): spec_from_config(config, env, split)
         for env, splits in config["scales"][config["scale"]]["pools"].items()
         for split in splits
+    }
+    STUDIES = {  # the closed-loop envs' studies, and the diagnosed envs' (it re-plans them)
+        env: study_params(config, env)
+        for env in {*config["closed_loop"]["envs"], *config["closed_loop"]["diagnosis_envs"]}
     }
 except ConfigError as err:
     raise WorkflowError(str(err))

@@ -83,6 +83,8 @@ def all_targets():
         + table_outputs("repair")
         + [path("selection_audit"), path("reruns")]
         + table_outputs("topology_stress", "cem_budget", "paper_comparison")
-        + table_outputs("masking", "replan_k", "mirage_enrichment")
+        + table_outputs(
+            "masking", "replan_k", "mirage_enrichment", "planning_diagnosis"
+        )
         + [path(f"figure_{ext}", figure=f) for f in figures for ext in ("pdf", "png")]
     )

@@ -97,22 +97,21 @@ properties:
             description: episode seeds (disjoint from the pools'), episodes per seed, the first seed's sweep of k and the other seeds' k, the CEM budget
             type: object
             additionalProperties: false
-            required: [seeds, episodes, sweep_ks, confirm_ks, planner]
+            required: [seeds, episodes, sweep_ks, confirm_ks, planner, diagnosis]
             properties:
-              seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true}
-              episodes: {type: integer, minimum: 1}
-              sweep_ks: {type: array, items: {type: integer, minimum: 1}, minItems: 1, uniqueItems: true}
-              confirm_ks: {type: array, items: {type: integer, minimum: 1}, minItems: 2, uniqueItems: true}
-              planner:
+              diagnosis:
+                description: the planning diagnosis - episodes of the first seed re-planned, and the official CEM budget
                 type: object
                 additionalProperties: false
-                required: [iterations, samples, elites, horizon]
+                required: [episodes, planner]
                 properties:
-                  iterations: {type: integer, minimum: 1}
-                  samples: {type: integer, minimum: 2}
-                  elites: {type: integer, minimum: 2}
-                  horizon: {type: integer, minimum: 1}
-                  var_scale: {type: number, exclusiveMinimum: 0}
+                  episodes: {type: integer, minimum: 1}
+                  planner: {$ref: "#/$defs/planner"}
+              seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true}
+              episodes: {description: episodes per seed, per closed-loop env, type: object, additionalProperties: {type: integer, minimum: 1}}
+              sweep_ks: {type: array, items: {type: integer, minimum: 1}, minItems: 1, uniqueItems: true}
+              confirm_ks: {type: array, items: {type: integer, minimum: 1}, minItems: 2, uniqueItems: true}
+              planner: {$ref: "#/$defs/planner"}
           training:
             type: object
             additionalProperties: false
@@ -250,11 +249,12 @@ properties:
     description: the closed-loop masking study (Table 6, Figure 5); counts per scale in scales.<scale>.closed_loop
     type: object
     additionalProperties: false
-    required: [envs, objective, steps]
+    required: [envs, objective, steps, diagnosis_envs]
     properties:
-      envs: {type: array, items: {enum: [pointmaze, wall, pusht]}, minItems: 1, uniqueItems: true}
+      envs: {type: array, items: {enum: [pointmaze, wall, pusht, metaworld]}, minItems: 1, uniqueItems: true}
       objective: {enum: [official_l2, l1, repr_sim]}
-      steps: {type: integer, minimum: 5, multipleOf: 5}
+      diagnosis_envs: {type: array, items: {enum: [pointmaze, wall, pusht, metaworld]}, uniqueItems: true}
+      steps: {description: env steps of an episode, per env, type: object, additionalProperties: {type: integer, minimum: 5, multipleOf: 5}}
   examples:
     type: object
     additionalProperties: false
@@ -300,6 +300,16 @@ properties:
                 patternProperties:
                   ".*": {type: [array, "null"], items: {type: number}}
 $defs:
+  planner:
+    type: object
+    additionalProperties: false
+    required: [iterations, samples, elites, horizon]
+    properties:
+      iterations: {type: integer, minimum: 1}
+      samples: {type: integer, minimum: 2}
+      elites: {type: integer, minimum: 2}
+      horizon: {type: integer, minimum: 1}
+      var_scale: {type: number, exclusiveMinimum: 0}
   predictor:
     type: object
     additionalProperties: false

@@ -87,6 +87,31 @@ def replan_rows(frame: pd.DataFrame, level: float) -> list[dict[str, Any]]:
     return rows
 
 
+def diagnosis_rows(frame: pd.DataFrame, level: float) -> list[dict[str, Any]]:
+    """The planning diagnosis' rows: success (Wilson interval) and final true cost per
+    objective x budget x k over the same episodes."""
+    rows = []
+    keys = ["objective", "budget", "k", "iterations", "samples", "elites"]
+    for key, runs in frame.groupby(keys, sort=True):
+        n, s = len(runs), int(runs["success"].sum())
+        lo, hi = stats.wilson_interval(s, n, level)
+        rows.append(
+            {
+                **dict(
+                    zip(keys, (v.item() if hasattr(v, "item") else v for v in key), strict=True)
+                ),
+                "episodes": n,
+                "successes": s,
+                "rate": s / n,
+                "wilson_low": lo,
+                "wilson_high": hi,
+                "median_final_cost": float(np.median(runs["final_cost"])),
+                "min_final_cost": float(np.min(runs["final_cost"])),
+            }
+        )
+    return rows
+
+
 def rescue_ratio(
     hi_rescued: int, hi_n: int, lo_rescued: int, lo_n: int, level: float
 ) -> tuple[float, float, float]:

@@ -46,6 +46,12 @@ class Env(ABC):
     def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
         """A start and goal as in the official evaluation (split-specific only through `rng`)."""
 
+    def episode_anchor(self, rng: np.random.Generator, steps: int) -> Anchor:
+        """A closed-loop episode's start and goal for an episode of `steps` env steps, as the
+        official planning evaluation draws them; where the goal does not depend on the
+        episode's length (random goal states), the fixed-candidate anchor."""
+        return self.sample_anchor(rng, "test")
+
     @abstractmethod
     def rollout(self, start_states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """Execute `actions` [N, T, A] from `start_states` [N, S]; return states [N, T + 1, S]."""

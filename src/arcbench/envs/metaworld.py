@@ -112,6 +112,15 @@ class MetaWorldEnv(Env):
         goal = self.rollout(start[None], actions[None])[0, -1]
         return Anchor(start=start, goal=goal, goal_actions=actions)
 
+    def episode_anchor(self, rng: np.random.Generator, steps: int) -> Anchor:
+        """The official `mw-reach-wall` route: the goal is the scripted expert's state after
+        the episode's `steps` env steps (no action noise) from the same start; its actions are
+        kept for the `expert` family of the first-plan probe."""
+        start = self.random_start(rng)
+        actions = self.expert(start, steps, rng, noise=0.0)
+        goal = self.rollout(start[None], actions[None])[0, -1]
+        return Anchor(start=start, goal=goal, goal_actions=actions)
+
     def expert(
         self, start: np.ndarray, horizon: int, rng: np.random.Generator, noise: float
     ) -> np.ndarray:

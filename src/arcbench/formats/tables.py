@@ -79,6 +79,7 @@ SORT_KEYS = {
     "costs": ["anchor_id", "cand_id"],
     "episodes": ["seed", "episode", "k"],
     "mirage_probe": ["seed", "episode"],
+    "diagnosis": ["objective", "budget", "k", "seed", "episode"],
 }
 EPISODES = pa.schema(
     [
@@ -106,6 +107,25 @@ MIRAGE_PROBE = pa.schema(
         ("useful", pa.bool_()),
     ]
 )
+# the diagnosis' oracle objective: every sample executed in the simulator, ranked by true cost
+ORACLE_OBJECTIVE = "simulator"
+DIAGNOSIS = pa.schema(
+    [
+        ("env", pa.string()),
+        ("model", pa.string()),
+        ("objective", pa.string()),  # the latent planning objective, or ORACLE_OBJECTIVE
+        ("budget", pa.string()),  # "masking" (the study's CEM budget) or "official"
+        ("iterations", pa.int64()),
+        ("samples", pa.int64()),
+        ("elites", pa.int64()),
+        ("seed", pa.int64()),
+        ("episode", pa.int64()),
+        ("k", pa.int64()),
+        ("success", pa.bool_()),
+        ("final_cost", pa.float64()),
+        ("planner_queries", pa.int64()),
+    ]
+)
 SCHEMAS = {
     "anchors": ANCHORS,
     "candidates": CANDIDATES,
@@ -115,6 +135,7 @@ SCHEMAS = {
     "terminals": TERMINALS,
     "episodes": EPISODES,
     "mirage_probe": MIRAGE_PROBE,
+    "diagnosis": DIAGNOSIS,
 }
 
 

@@ -45,6 +45,7 @@ class CEMConfig:
             raise PlanningError(f"CEM: iterations and horizon must be >= 1 ({self})")
 
 
+@torch.inference_mode()
 def plan(
     cost: Cost,
     length: int,
@@ -57,20 +58,23 @@ def plan(
     """The CEM mean after `config.iterations`, its first min(keep, length) steps, [steps, A].
 
     `cost` gets every sample of an iteration at once; a non-finite cost stops the plan with an
-    error naming `where` (env, episode and plan) and the iteration."""
+    error naming `where` (env, episode and plan) and the iteration. The bookkeeping is fused
+    where torch allows (addcmul, std_mean, one sum to test finiteness), because on a cheap cost
+    it is what a plan's time is spent on (bench/peer_cem.py)."""
     mean = torch.zeros(length, action_dim)
     std = torch.full((length, action_dim), float(config.var_scale))
     for iteration in range(config.iterations):
         noise = torch.randn(length, config.samples, action_dim, generator=generator)
-        actions = mean[:, None] + std[:, None] * noise
+        actions = torch.addcmul(mean[:, None], std[:, None], noise)
         actions[:, 0] = mean
         costs = cost(actions)
-        if not torch.isfinite(costs).all():
+        # a sum is non-finite iff a cost is (or finite costs overflow it: then the exact test)
+        if not torch.isfinite(costs.sum()) and not torch.isfinite(costs).all():
             bad = int((~torch.isfinite(costs)).sum())
             raise PlanningError(
                 f"{where}: iteration {iteration}: {bad} of {config.samples} sample costs are "
                 "not finite (NaN or inf); the objective must return finite costs"
             )
-        elite = actions[:, torch.topk(-costs, config.elites).indices]
-        mean, std = elite.mean(dim=1), elite.std(dim=1)
+        elite = actions.index_select(1, torch.topk(costs, config.elites, largest=False).indices)
+        std, mean = torch.std_mean(elite, dim=1)  # unbiased std (correction 1), as the official
     return mean[: min(keep, length)]

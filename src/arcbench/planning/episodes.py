@@ -18,6 +18,7 @@ import numpy as np
 import torch
 
 from arcbench.envs.base import Anchor, Env
+from arcbench.formats import tables
 from arcbench.models.objectives import OBJECTIVES
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig, PlanningError, plan
@@ -69,6 +70,42 @@ class LatentCost:
         return self.objective(vis, prop, self.goal_v, self.goal_p, self.model.alpha).float()
 
 
+# The oracle objective of the planning diagnosis: every sample executed in the simulator
+SIMULATOR = tables.ORACLE_OBJECTIVE
+
+
+class SimulatorCost:
+    """The oracle: each sample executed in the real simulator from the current state, its true
+    cost to the goal - what a planner with a perfect world model and the true cost would see.
+    Only the planning diagnosis uses it (it separates model quality from planner budget and the
+    success threshold); it is never a deployable scorer."""
+
+    def __init__(self, model: WorldModel, env: Env, goal: np.ndarray) -> None:
+        self.env, self.norm, self.goal = env, model.normalisation, np.asarray(goal)
+        self.state = self.goal
+
+    def observe(self, state: np.ndarray) -> None:
+        self.state = np.asarray(state)
+
+    def __call__(self, actions: torch.Tensor) -> torch.Tensor:
+        executed = np.stack([self.norm.env_actions(a) for a in actions.transpose(0, 1).numpy()])
+        if self.env.action_box is not None:
+            executed = np.clip(executed, *self.env.action_box)
+        n = len(executed)
+        final = self.env.rollout(np.repeat(self.state[None], n, 0), executed)[:, -1]
+        cost = self.env.true_cost(final, np.repeat(self.goal[None], n, 0))
+        return torch.from_numpy(cost).float()
+
+
+def planning_cost(
+    model: WorldModel, env: Env, goal: np.ndarray, objective: str
+) -> LatentCost | SimulatorCost:
+    """The cost a plan is scored by: the model's latent objective, or the diagnosis' oracle."""
+    if objective == SIMULATOR:
+        return SimulatorCost(model, env, goal)
+    return LatentCost(model, env, goal, objective)
+
+
 def run_episode(
     model: WorldModel,
     env: Env,
@@ -86,7 +123,7 @@ def run_episode(
         raise PlanningError(f"{where}: k must be in 1..horizon {config.horizon}")
     if steps % env.frameskip:
         raise PlanningError(f"{where}: {steps} env steps is not a multiple of {env.frameskip}")
-    cost = LatentCost(model, env, anchor.goal, objective)
+    cost = planning_cost(model, env, anchor.goal, objective)
     norm, action_dim = model.normalisation, env.action_dim * env.frameskip
     states, actions = [np.asarray(anchor.start, dtype=np.float64)], []
     done = plans = 0

@@ -48,7 +48,7 @@ def first_plan_probe(
     )
 
     def anchor_of(env: Env, seed: int, i: int):
-        return episode_anchor(env, root_seed, seed, i)
+        return episode_anchor(env, root_seed, seed, i, spec.steps)
 
     built = build_pool(env_factory, pool_spec, root_seed, anchor_of=anchor_of)
     env = env_factory(spec.seeds[0])

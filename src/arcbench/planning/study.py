@@ -18,6 +18,7 @@ import numpy as np
 from arcbench import runtime
 from arcbench.envs.base import Anchor, Env
 from arcbench.formats import arrays, tables
+from arcbench.infra.errors import ConfigError
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig, PlanningError
 from arcbench.planning.episodes import Episode, replay, run_episode
@@ -70,9 +71,36 @@ def check_disjoint(spec: StudySpec, pool_seeds: dict[str, list[int]]) -> None:
             )
 
 
-def episode_anchor(env: Env, root_seed: int, seed: int, episode: int) -> Anchor:
+def study_params(config: dict[str, Any], env: str) -> dict[str, Any]:
+    """One env's closed-loop study at the configured scale, as the rule's plain params. The
+    episode length and the episode count are per env (MetaWorld's official route is 100 env
+    steps, the others 30); an env without its entry is a `ConfigError` naming the key."""
+    scale = config["scale"]
+    cl, counts = config["closed_loop"], config["scales"][scale]["closed_loop"]
+    for key, table in (
+        ("closed_loop.steps", cl["steps"]),
+        (f"scales.{scale}.closed_loop.episodes", counts["episodes"]),
+    ):
+        if env not in table:
+            raise ConfigError(
+                f"config key '{key}': expected an entry for closed-loop env '{env}' "
+                f"(closed_loop.envs), got entries for {sorted(table)}"
+            )
+    return {
+        "env": env,
+        "seeds": counts["seeds"],
+        "episodes": counts["episodes"][env],
+        "sweep_ks": counts["sweep_ks"],
+        "confirm_ks": counts["confirm_ks"],
+        "steps": cl["steps"][env],
+        "objective": cl["objective"],
+        "planner": counts["planner"],
+    }
+
+
+def episode_anchor(env: Env, root_seed: int, seed: int, episode: int, steps: int) -> Anchor:
     """Start and goal of episode `episode` of episode seed `seed`, fixed before anything runs."""
-    return env.sample_anchor(runtime.rng(root_seed, env.name, "episodes", seed, episode), "test")
+    return env.episode_anchor(runtime.rng(root_seed, env.name, "episodes", seed, episode), steps)
 
 
 def run_study(
@@ -84,7 +112,7 @@ def run_study(
 ) -> list[tuple[int, int, int, Anchor, Episode]]:
     """Every episode of the study as (seed, episode, k, anchor, result)."""
     anchors = {
-        (seed, i): episode_anchor(env, root_seed, seed, i)
+        (seed, i): episode_anchor(env, root_seed, seed, i, spec.steps)
         for seed in spec.seeds
         for i in range(spec.episodes)
     }

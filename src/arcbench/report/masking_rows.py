@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from arcbench.audit.masking import enrichment_rows, masking_row, replan_rows
+from arcbench.audit.masking import diagnosis_rows, enrichment_rows, masking_row, replan_rows
 from arcbench.formats import tables
 from arcbench.report.writers import TexSpec
 
@@ -16,11 +16,20 @@ def _episodes(entry: Entry) -> Any:
     return tables.read("episodes", entry["episodes"]).to_pandas()
 
 
+# Table 6's domains in the paper; Wall and MetaWorld rows are beyond it
+PAPER_DOMAINS = ("pointmaze", "pusht")
+
+
 def masking(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
     """Table 6: per env x model, k=1 vs k=6 over the paired confirmation episodes."""
     level, resamples, seed = settings["level"], settings["resamples"], settings["seed"]
     return [
-        {"env": e["env"], "model": e["model"], **masking_row(_episodes(e), level, resamples, seed)}
+        {
+            "env": e["env"],
+            "model": e["model"],
+            "label": "paper domain" if e["env"] in PAPER_DOMAINS else "beyond the paper",
+            **masking_row(_episodes(e), level, resamples, seed),
+        }
         for e in entries
     ]
 
@@ -52,7 +61,9 @@ def enrichment(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str,
 
 def _cells(row: dict[str, Any]) -> dict[str, str]:
     n = row["pairs"]
+    beyond = "" if row["label"] == "paper domain" else " (beyond the paper)"
     return {
+        "domain": f"{row['env']}{beyond}",
         "k1": f"{row['k1_success']}/{n} ({100 * row['k1_rate']:.1f}\\%)",
         "k6": f"{row['k6_success']}/{n} ({100 * row['k6_rate']:.1f}\\%)",
         "delta": f"{row['delta_pp']:+.1f}",
@@ -65,7 +76,7 @@ def _cells(row: dict[str, Any]) -> dict[str, str]:
 
 MASKING = TexSpec(
     [
-        ("env", "Domain"),
+        ("domain", "Domain"),
         ("model", "Model"),
         ("k1", "$k=1$ success"),
         ("k6", "$k=6$ success"),
@@ -78,4 +89,53 @@ MASKING = TexSpec(
     "Closed-loop masking: paired episodes (same start, goal and planner noise at every k); only "
     "the replan interval is manipulated; models trained locally in this DAG unless named.",
     _cells,
+)
+
+
+# each env's official success criterion, beside the final true costs the diagnosis reports
+SUCCESS_RULES = {
+    "pointmaze": "xy L2 < 0.5 (true cost: xy L2)",
+    "wall": "xy L2 < 4.5 px (true cost: xy L2 / 64)",
+    "pusht": "agent+block xy L2 < 20 px and angle < pi/9 (true cost: normalised L2)",
+    "metaworld": "tcp within 0.05 m of the target (true cost: m to the goal tcp)",
+}
+
+
+def diagnosis(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
+    """The planning diagnosis: per env x model, each objective x budget x k on the same
+    episodes."""
+    rows = []
+    for e in entries:
+        frame = tables.read("diagnosis", e["diagnosis"]).to_pandas()
+        for row in diagnosis_rows(frame, settings["level"]):
+            rule = SUCCESS_RULES[e["env"]]
+            rows.append({"env": e["env"], "model": e["model"], **row, "success_rule": rule})
+    return rows
+
+
+def _diagnosis_cells(row: dict[str, Any]) -> dict[str, str]:
+    oracle = row["objective"] == tables.ORACLE_OBJECTIVE
+    return {
+        "objective": "oracle (simulator)" if oracle else f"model ({row['objective']})",
+        "budget": f"{row['budget']} {row['iterations']}x{row['samples']}x{row['elites']}",
+        "success": f"{row['successes']}/{row['episodes']}",
+        "ci": f"[{100 * row['wilson_low']:.0f}, {100 * row['wilson_high']:.0f}]",
+        "cost": f"{row['median_final_cost']:.3g} ({row['min_final_cost']:.3g})",
+    }
+
+
+DIAGNOSIS = TexSpec(
+    [
+        ("env", "Domain"),
+        ("objective", "Objective"),
+        ("budget", "CEM budget"),
+        ("k", "$k$"),
+        ("success", "Success"),
+        ("ci", "Wilson 95\\% (\\%)"),
+        ("cost", "Final true cost, median (min)"),
+    ],
+    "Planning diagnosis: the same episodes re-planned with the model's objective or the "
+    "simulator oracle, at the masking and the official CEM budgets (a diagnostic: the oracle "
+    "executes candidates).",
+    _diagnosis_cells,
 )

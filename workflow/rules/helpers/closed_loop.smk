@@ -3,17 +3,7 @@
 
 def study_spec(wildcards):
     """One env's closed-loop study at the configured scale, as plain params."""
-    cl, scale = config["closed_loop"], config["scales"][SCALE]["closed_loop"]
-    return {
-        "env": wildcards.env,
-        "seeds": scale["seeds"],
-        "episodes": scale["episodes"],
-        "sweep_ks": scale["sweep_ks"],
-        "confirm_ks": scale["confirm_ks"],
-        "steps": cl["steps"],
-        "objective": cl["objective"],
-        "planner": scale["planner"],
-    }
+    return STUDIES[wildcards.env]
 
 
 def pool_seeds(wildcards):
@@ -64,3 +54,20 @@ def filmstrip_settings(wildcards):
         "size": config["examples"]["size"],
         "env_settings": pool_env_settings(config),
     }
+
+
+def diagnosis_settings(wildcards):
+    """The planning diagnosis' episodes and the official CEM budget at the configured scale."""
+    return config["scales"][SCALE]["closed_loop"]["diagnosis"]
+
+
+def diagnosis_entries(wildcards):
+    """Every diagnosed env's re-planned episodes under the configured model."""
+    return [
+        {
+            "env": env,
+            "model": MODEL,
+            "diagnosis": path("diagnosis", env=env, model=MODEL),
+        }
+        for env in config["closed_loop"]["diagnosis_envs"]
+    ]

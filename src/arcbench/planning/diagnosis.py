@@ -1,0 +1,85 @@
+"""The planning diagnosis: why a domain's k=1 success sits near the floor. Model quality, the
+planner's budget and the success threshold are told apart by re-planning the same episodes
+(the first episode seed's, same starts, goals and noise streams) while one factor changes:
+
+- the objective: the model's latent objective, or the oracle that executes every sample in the
+  simulator and ranks by true cost (a perfect world model with the true cost);
+- the budget: the masking study's CEM budget, or the official evaluation's (30 x 300 x 10);
+- k: 1 and the horizon (one open-loop plan per 30-step episode, as the official configs).
+
+If the oracle also fails at the masking budget, the budget or the threshold is the limit, not
+the model; if the oracle succeeds where the model fails, the model is. The masking-budget
+model rows are the masking study's own episodes, re-run: they must equal them. A diagnostic
+(the oracle executes candidates), listed as such; never a deployable result.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from arcbench.envs.base import Env
+from arcbench.formats import tables
+from arcbench.models.world_model import WorldModel
+from arcbench.planning.cem import CEMConfig
+from arcbench.planning.episodes import SIMULATOR, run_episode
+from arcbench.planning.study import StudySpec, episode_anchor
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One re-planning of the diagnosis episodes."""
+
+    objective: str  # the study's latent objective, or SIMULATOR (the oracle)
+    budget: str  # "masking" or "official"
+    planner: CEMConfig
+    k: int
+
+
+def variants(spec: StudySpec, official: CEMConfig) -> list[Variant]:
+    """Both objectives at the masking budget (k=1 and k=H) and at the official one (k=H)."""
+    return [
+        variant
+        for objective in (spec.objective, SIMULATOR)
+        for variant in (
+            Variant(objective, "masking", spec.planner, 1),
+            Variant(objective, "masking", spec.planner, spec.planner.horizon),
+            Variant(objective, "official", official, official.horizon),
+        )
+    ]
+
+
+def run_diagnosis(
+    model: WorldModel,
+    env: Env,
+    spec: StudySpec,
+    official: CEMConfig,
+    episodes: int,
+    root_seed: int,
+    name: str,
+    progress: Callable[[int], object] | None = None,
+) -> bytes:
+    """The diagnosis table of one env x model: a row per (variant, episode)."""
+    seed = spec.seeds[0]
+    anchors = [episode_anchor(env, root_seed, seed, i, spec.steps) for i in range(episodes)]
+    rows: dict[str, list] = {c: [] for c in tables.SCHEMAS["diagnosis"].names}
+    for variant in variants(spec, official):
+        for i, anchor in enumerate(anchors):
+            result = run_episode(
+                model, env, anchor, variant.k, variant.planner, spec.steps, variant.objective,
+                seed, i,
+            )  # fmt: skip
+            values = {
+                "env": spec.env, "model": name, "objective": variant.objective,
+                "budget": variant.budget, "iterations": variant.planner.iterations,
+                "samples": variant.planner.samples, "elites": variant.planner.elites,
+                "seed": seed, "episode": i, "k": variant.k, "success": result.success,
+                "final_cost": result.final_cost, "planner_queries": result.planner_queries,
+            }  # fmt: skip
+            for column, value in values.items():
+                rows[column].append(value)
+            if progress is not None:
+                progress(1)
+    return tables.to_bytes(
+        "diagnosis", rows, metadata={"scorer_class": "diagnostic", "model_name": name}
+    )

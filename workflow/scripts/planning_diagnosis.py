@@ -1,0 +1,34 @@
+"""The planning diagnosis of one env x model: the first seed's episodes re-planned with the
+model's objective or the simulator oracle, at the masking and the official CEM budgets (a
+diagnostic; arcbench.planning.diagnosis)."""
+
+from tqdm import tqdm
+
+from arcbench.envs.registry import make_env
+from arcbench.infra.job import job
+from arcbench.models.world_model import load_world_model
+from arcbench.planning.cem import CEMConfig
+from arcbench.planning.diagnosis import run_diagnosis, variants
+from arcbench.planning.study import StudySpec
+from arcbench.runtime import configure_torch
+
+with job(snakemake) as j:
+    p = snakemake.params
+    configure_torch(j.threads, p.settings["device"])
+    spec = StudySpec.from_params(p.study)
+    official = CEMConfig(**p.diagnosis["planner"])
+    model = load_world_model(
+        snakemake.input.encoder,
+        snakemake.input.predictor,
+        p.settings["official"],
+        p.settings["device"],
+    )
+    env = make_env(spec.env, p.env_settings)
+    n = p.diagnosis["episodes"]
+    total = n * len(variants(spec, official))
+    with tqdm(total=total, desc=f"{spec.env} diagnosis", mininterval=5.0) as bar:
+        table = run_diagnosis(
+            model, env, spec, official, n, p.seed, snakemake.wildcards.model, bar.update
+        )
+    env.close()
+    j.write_bytes(snakemake.output[0], table)
