@@ -16,6 +16,7 @@ include: "workflow/rules/probe.smk"
 include: "workflow/rules/leakage.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/closed_loop.smk"
+include: "workflow/rules/cadence.smk"
 include: "workflow/rules/figures.smk"
 
 

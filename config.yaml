@@ -149,11 +149,16 @@ closed_loop:
   objective: official_l2
   steps: {pointmaze: 30, pusht: 30, wall: 30, metaworld: 100} # env steps, the official episode lengths
   diagnosis_envs: [pointmaze, pusht] # the planning diagnosis (why k=1 sits near the floor): the paper's domains
+# The encoder-swap cadence audit (Table 7, Figure 6): the closed loop with each local backbone
+# of the encoder swap (Push-T, MetaWorld), predictor, objective and CEM budget held fixed; the
+# k1/k6 ratio is "degenerate" where k=6 success is 0 or k=1 success is below `floor`.
+cadence: {ks: [1, 6], floor: 0.10}
 # Counts per scale (never in code). Pools: per env and split, the pool seeds (disjoint across
 # splits) and anchors per seed. FourRooms pool seeds also pick the door layout.
 scales:
   smoke:
     closed_loop: {seeds: [100, 101], episodes: {pointmaze: 1, pusht: 1, wall: 1, metaworld: 1}, sweep_ks: [1, 6], confirm_ks: [1, 6], planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}, diagnosis: {episodes: 1, planner: {iterations: 3, samples: 12, elites: 3, horizon: 6}}}
+    cadence: {seeds: [200, 201], episodes: {pusht: 1, metaworld: 1}, planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}}
     training: {encoder_steps: 20, predictor_epochs: 1, undertraining_epochs: [2]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
@@ -169,6 +174,7 @@ scales:
       metaworld: {trajectories: 8, length: 30}
   default:
     closed_loop: {seeds: [100, 101, 102], episodes: {pointmaze: 6, pusht: 6, wall: 6, metaworld: 2}, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}, diagnosis: {episodes: 3, planner: {iterations: 30, samples: 300, elites: 10, horizon: 6}}}
+    cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 2, metaworld: 1}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
     training: {encoder_steps: 400, predictor_epochs: 6, undertraining_epochs: [1, 2, 20]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -184,6 +190,7 @@ scales:
       metaworld: {trajectories: 300, length: 50}
   paper:
     closed_loop: {seeds: [100, 101, 102], episodes: {pointmaze: 48, pusht: 48, wall: 48, metaworld: 48}, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}, diagnosis: {episodes: 12, planner: {iterations: 30, samples: 300, elites: 10, horizon: 6}}}
+    cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 24, metaworld: 12}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
     training: {encoder_steps: 6000, predictor_epochs: 50, undertraining_epochs: [1, 5, 10, 25]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}

@@ -158,8 +158,9 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from arcbench.pools.candidates import env_settings
 
     where = {"env": args.env, "model": args.model}
-    episodes = tables.read("episodes", layout.path("episodes", args.results, **where))
-    trajectories = dict(np.load(layout.path("trajectories", args.results, **where)))
+    prefix = "" if args.study == "masking" else f"{args.study}_"
+    episodes = tables.read("episodes", layout.path(f"{prefix}episodes", args.results, **where))
+    trajectories = dict(np.load(layout.path(f"{prefix}trajectories", args.results, **where)))
     env = make_env(args.env, env_settings(load_yaml(args.config)))
     bad = replay_stored(env, episodes, trajectories)
     env.close()
@@ -258,6 +259,9 @@ def _replay_command(sub: Any) -> None:
     rep = sub.add_parser("replay", help="re-execute stored closed-loop episodes in the simulator")
     rep.add_argument("--env", required=True)
     rep.add_argument("--model", default="local")
+    rep.add_argument(
+        "--study", choices=("masking", "cadence"), default="masking", help="whose episodes"
+    )
     rep.add_argument("--results", default="results", help="the workflow's results folder")
     rep.add_argument("--config", default="config.yaml", help="for the simulator settings")
     rep.set_defaults(func=cmd_replay)

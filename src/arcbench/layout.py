@@ -38,6 +38,11 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "episodes": ("episodes", "results/closed_loop/masking/{env}/{model}/episodes.parquet"),
     "trajectories": ("episodes", "results/closed_loop/masking/{env}/{model}/trajectories.npz"),
     "mirage_probe": ("episodes", "results/closed_loop/masking/{env}/{model}/mirage_probe.parquet"),
+    "cadence_episodes": ("episodes", "results/closed_loop/cadence/{env}/{model}/episodes.parquet"),
+    "cadence_trajectories": (
+        "episodes",
+        "results/closed_loop/cadence/{env}/{model}/trajectories.npz",
+    ),
     "diagnosis": ("episodes", "results/closed_loop/diagnosis/{env}/{model}/episodes.parquet"),
     "reproducibility": ("audit", "results/audits/reproducibility.json"),
     "leakage": ("audit", "results/audits/leakage/{model}/{env}.json"),

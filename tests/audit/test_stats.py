@@ -53,3 +53,20 @@ def test_wilcoxon_and_seeds_positive() -> None:
     regrets = np.concatenate([rng.uniform(0.1, 0.5, 40), rng.normal(0, 0.2, 40)])
     seeds = np.repeat([0, 1], 40)
     assert stats.seeds_positive(regrets, seeds, n_resamples=2000) == (1, 2)
+
+
+@pytest.mark.parametrize("level", [0.95, 0.8, 0.4])
+def test_seed_bootstrap_is_the_exact_enumeration_of_every_resample(level: float) -> None:
+    """Against all n^n ordered resamples of a hand-built case (4 seeds: 256, equally likely)."""
+    rates = np.array([0.25, 0.5, 0.0, 0.75])
+    resamples = [rates[list(r)].mean() for r in itertools.product(range(4), repeat=4)]
+    alpha = (1 - level) / 2
+    lo, hi = np.quantile(resamples, [alpha, 1 - alpha], method="inverted_cdf")
+    mean, got_lo, got_hi = stats.seed_bootstrap_interval(rates, level)
+    assert mean == 0.375 and (got_lo, got_hi) == (pytest.approx(lo), pytest.approx(hi))
+
+
+def test_seed_bootstrap_by_hand_on_two_seeds() -> None:
+    # multisets {0,0} (1/4, mean 0), {0,1} (1/2, mean 0.5), {1,1} (1/4, mean 1)
+    assert stats.seed_bootstrap_interval(np.array([0.0, 1.0]), 0.95) == (0.5, 0.0, 1.0)
+    assert stats.seed_bootstrap_interval(np.array([0.0, 1.0]), 0.4) == (0.5, 0.5, 0.5)

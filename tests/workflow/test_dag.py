@@ -14,7 +14,7 @@ from conftest import REPO, Workflow, copy_repo, make_checkpoint_source, schedule
 
 from arcbench.infra.config import load_yaml
 from arcbench.infra.store import sha256_file
-from arcbench.report.figures import FIGURES
+from arcbench.report.figures import FIGURES, table_of
 
 CHECKPOINT = "resources/checkpoints/local_test.pth"
 
@@ -71,7 +71,7 @@ def test_every_figure_is_built_from_its_table(smoke: Workflow) -> None:
         assert proc.returncode == 0, proc.stderr
         job = json.loads(proc.stdout)["job"]
         assert job["rule"] == "figure"
-        assert [i["path"] for i in job["inputs"]] == [f"results/tables/{name}.csv"]
+        assert [i["path"] for i in job["inputs"]] == [f"results/tables/{table_of(name)}.csv"]
 
 
 def test_store_of_the_smoke_build_verifies(smoke: Workflow) -> None:
@@ -138,7 +138,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     topology = 2  # U-Maze, FourRooms: one diagnostic score job each
     score_jobs = len(scored) + variants
     closed_envs = len(config["closed_loop"]["envs"])  # one episodes job and audit per env
-    audits = score_jobs + probe_envs + topology + closed_envs  # leakage audits: per model x env
+    cadence_envs = 2  # Push-T, MetaWorld: one episodes job per backbone, one audit per env
+    audits = score_jobs + probe_envs + topology + closed_envs + cadence_envs  # per model x env
 
     def one(*names: str) -> dict[str, int]:
         return {name: 1 for name in names}
@@ -158,6 +159,11 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         **first_plan,
         **one("masking", "replan_k", "leakage_audit_all", "figure_masking_example"),
         "paper_comparison": 1,  # it reads Table 6 and the enrichment
+    }
+
+    cadence = {
+        "cadence_episodes": cadence_envs * 3,  # the three local backbones of the encoder swap
+        **one("vjepa_masking", "leakage_audit_all", "paper_comparison"),
     }
 
     model_tables = one(
@@ -187,7 +193,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "leakage_audit_all": 1,
         **{k: 1 for k in model_tables},
         **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
-        **one("masking", "replan_k", "mirage_enrichment", "figure_examples"),
+        **one("masking", "replan_k", "mirage_enrichment", "figure_examples", "vjepa_masking"),
     }
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
@@ -230,6 +236,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/models/objectives.py": {
             **after_scores,
             **closed_loop,
+            **cadence,
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
             **one("topology_stress", "figure_examples"),
             "leakage_audit": audits,
@@ -254,7 +261,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **models,
             **after_scores,
             **closed_loop,
-            "leakage_audit": score_jobs + probe_envs + closed_envs,
+            **cadence,
+            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs,
             "figure_examples": 1,
         },
         "src/arcbench/envs/wall.py": {
@@ -273,7 +281,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **models,
             **after_scores,
             **closed_loop,
-            "leakage_audit": score_jobs + probe_envs + closed_envs,
+            **cadence,
+            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs,
             "figure_examples": 1,
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via the job
@@ -285,9 +294,15 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **models,
             **after_scores,
             **closed_loop,
+            **cadence,
             "leakage_audit": audits,
         },
-        "src/arcbench/planning/cem.py": {**closed_loop, "leakage_audit": closed_envs},
+        "src/arcbench/planning/cem.py": {
+            **closed_loop,
+            **cadence,
+            "leakage_audit": closed_envs + cadence_envs,
+        },
+        "src/arcbench/audit/cadence.py": one("vjepa_masking", "paper_comparison"),
         "src/arcbench/planning/mirage.py": {
             **first_plan,
             "leakage_audit": closed_envs,
@@ -302,7 +317,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         ),
     }
     for module, expected in cases.items():
-        redrawn = sum(name in expected for name in FIGURES)  # a figure reruns with its table
+        redrawn = sum(table_of(name) in expected for name in FIGURES)  # reruns with its table
         expected = {**expected, "figure": redrawn} if redrawn else expected
         path = smoke.repo / module
         original = path.read_text()

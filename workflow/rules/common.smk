@@ -31,6 +31,9 @@ if Path(arcbench.__file__).resolve().parent != (REPO / "src" / "arcbench").resol
         f"{REPO / 'src' / 'arcbench'}; install it editable: `make venv` (or pip install -e {REPO})"
     )
 
+# The envs of the encoder-swap and undertraining controls (the paper's Push-T and MetaWorld).
+VARIANT_ENVS = ["pusht", "metaworld"]
+
 try:
     validate_config(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
     POOLS = {
@@ -38,10 +41,16 @@ try:
         for env, splits in config["scales"][config["scale"]]["pools"].items()
         for split in splits
     }
-    STUDIES = {  # the closed-loop envs' studies, and the diagnosed envs' (it re-plans them)
-        env: study_params(config, env)
-        for env in {*config["closed_loop"]["envs"], *config["closed_loop"]["diagnosis_envs"]}
-    }
+    CADENCE = {env: study_params(config, env, "cadence") for env in VARIANT_ENVS}
+    STUDIES = (
+        {  # the closed-loop envs' studies, and the diagnosed envs' (it re-plans them)
+            env: study_params(config, env)
+            for env in {
+                *config["closed_loop"]["envs"],
+                *config["closed_loop"]["diagnosis_envs"],
+            }
+        }
+    )
 except ConfigError as err:
     raise WorkflowError(str(err))
 
@@ -57,11 +66,17 @@ LOCKS = (
     if Path(config["locks"]).is_absolute() or REPO.resolve() == Path.cwd().resolve()
     else REPO / config["locks"]
 )
-# The figures, each named for the table it draws (arcbench.report.figures.FIGURES; not
-# imported here, so that parsing the DAG does not load matplotlib).
-FIGURES = ("official_audits", "topology_stress", "cem_budget", "replan_k")
-# The envs of the encoder-swap and undertraining controls (the paper's Push-T and MetaWorld).
-VARIANT_ENVS = ["pusht", "metaworld"]
+# The figures, each named for the table it draws unless FIGURE_TABLES names another
+# (arcbench.report.figures.FIGURES and .TABLES; not imported here, so that parsing the DAG does
+# not load matplotlib).
+FIGURES = (
+    "official_audits",
+    "topology_stress",
+    "cem_budget",
+    "replan_k",
+    "vjepa_replan_k",
+)
+FIGURE_TABLES = {"vjepa_replan_k": "vjepa_masking"}
 # The encoder-swap variants: only the frozen backbone's pre-training changes.
 ENCODER_OBJECTIVES = {"dinov2": "image", "vjepa": "video", "random": "none"}
 BACKBONES = {
@@ -112,5 +127,5 @@ wildcard_constraints:
     figure="|".join(FIGURES),
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
-    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic|masking",
+    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic|masking|cadence",
     variant="dinov2|vjepa|random",

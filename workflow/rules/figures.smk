@@ -6,7 +6,9 @@ include: "helpers/figures.smk"
 
 rule figure:
     input:
-        P.table_csv.format(table="{figure}"),
+        lambda wildcards: path(
+            "table_csv", table=FIGURE_TABLES.get(wildcards.figure, wildcards.figure)
+        ),
     output:
         pdf=P.figure_pdf,
         png=P.figure_png,

@@ -68,9 +68,8 @@ def table_outputs(*names):
 def all_targets():
     """Every table and figure the workflow defines; stages add theirs as they land."""
     local = MODEL == "local"
-    figures = [*FIGURES, "masking_example"] + (
-        ["vjepa_mirage_examples"] if local else []
-    )
+    figures = [f for f in FIGURES if local or f != "vjepa_replan_k"]
+    figures += ["masking_example"] + (["vjepa_mirage_examples"] if local else [])
     return (
         dataset_outputs()
         + pool_outputs()

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop, cadence]
 properties:
   scale:
     description: which counts to use
@@ -91,8 +91,17 @@ properties:
       ".*":
         type: object
         additionalProperties: false
-        required: [pools, datasets, training, closed_loop]
+        required: [pools, datasets, training, closed_loop, cadence]
         properties:
+          cadence:
+            description: the encoder-swap cadence audit - episode seeds (disjoint from the pools'), episodes per seed per env, the CEM budget
+            type: object
+            additionalProperties: false
+            required: [seeds, episodes, planner]
+            properties:
+              seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 1, maxItems: 10, uniqueItems: true}
+              episodes: {type: object, additionalProperties: {type: integer, minimum: 1}}
+              planner: {$ref: "#/$defs/planner"}
           closed_loop:
             description: episode seeds (disjoint from the pools'), episodes per seed, the first seed's sweep of k and the other seeds' k, the CEM budget
             type: object
@@ -245,6 +254,14 @@ properties:
       sizes: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
       draws: {type: integer, minimum: 1}
       scorers: {type: array, items: {type: string}, minItems: 1}
+  cadence:
+    description: the encoder-swap cadence audit (Table 7, Figure 6); counts per scale in scales.<scale>.cadence
+    type: object
+    additionalProperties: false
+    required: [ks, floor]
+    properties:
+      ks: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2, uniqueItems: true}
+      floor: {type: number, minimum: 0, maximum: 1}
   closed_loop:
     description: the closed-loop masking study (Table 6, Figure 5); counts per scale in scales.<scale>.closed_loop
     type: object

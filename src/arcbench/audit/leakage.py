@@ -50,6 +50,7 @@ POLICIES: dict[str, Policy] = {
     "probe_evaluate": Policy(_PROBE | {"registry"}, frozenset({"train", "val"})),
     # the planner in the loop: the model and the simulator (code), never a pool or its costs
     "masking_episodes": Policy(frozenset({"model", "checkpoint"})),
+    "cadence_episodes": Policy(frozenset({"model", "checkpoint"})),
 }
 COSTS_RULE = "candidate_costs"
 

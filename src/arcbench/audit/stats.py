@@ -7,9 +7,14 @@
 - `mcnemar_exact`: exact two-sided McNemar test from the discordant counts, via statsmodels.
 - `wilson_interval`: Wilson score interval of a proportion, via statsmodels.
 - `seeds_positive`: how many seeds have a mean top-1 regret whose bootstrap CI excludes 0.
+- `seed_bootstrap_interval`: the percentile bootstrap of a mean over a few seeds, enumerated
+  exactly (every resample multiset with its multinomial weight) instead of sampled.
 """
 
 from __future__ import annotations
+
+import itertools
+import math
 
 import numpy as np
 from scipy import stats as sstats
@@ -82,3 +87,34 @@ def seeds_positive(
         paired_bootstrap_ci(regrets[seeds == s], level, n_resamples, seed)[0] > 0 for s in unique
     )
     return int(positive), len(unique)
+
+
+MAX_EXACT_SEEDS = 10  # C(19, 10) = 92,378 resample multisets; beyond, enumeration gets slow
+
+
+def seed_bootstrap_interval(rates: np.ndarray, level: float = 0.95) -> tuple[float, float, float]:
+    """(mean, low, high) of the mean of per-seed values (success rates) and its percentile
+    bootstrap interval over seeds, exact: with n seeds every one of the C(2n - 1, n) resample
+    multisets is enumerated with its multinomial weight n! / prod(c_i!) / n^n (5 seeds: 126),
+    so the interval has no Monte Carlo error. The resample means are discrete, so the
+    percentiles are of the inverted CDF (the smallest mean whose cumulative weight reaches the
+    level), as `np.quantile(method="inverted_cdf")` over all n^n ordered resamples."""
+    rates = np.asarray(rates, dtype=float)
+    n = rates.size
+    if not 1 <= n <= MAX_EXACT_SEEDS:
+        raise ValueError(
+            f"seed_bootstrap_interval: {n} seeds; exact enumeration needs 1..{MAX_EXACT_SEEDS}"
+        )
+    means, weights = [], []
+    for combo in itertools.combinations_with_replacement(range(n), n):
+        counts = np.bincount(combo, minlength=n)
+        weights.append(math.factorial(n) / math.prod(math.factorial(c) for c in counts) / n**n)
+        means.append(float(counts @ rates) / n)
+    order = np.argsort(means, kind="stable")
+    means_sorted, cum = np.asarray(means)[order], np.cumsum(np.asarray(weights)[order])
+    alpha = (1 - level) / 2
+
+    def percentile(q: float) -> float:
+        return float(means_sorted[np.searchsorted(cum, q - 1e-12)])
+
+    return float(rates.mean()), percentile(alpha), percentile(1 - alpha)

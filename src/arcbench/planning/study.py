@@ -71,28 +71,34 @@ def check_disjoint(spec: StudySpec, pool_seeds: dict[str, list[int]]) -> None:
             )
 
 
-def study_params(config: dict[str, Any], env: str) -> dict[str, Any]:
-    """One env's closed-loop study at the configured scale, as the rule's plain params. The
-    episode length and the episode count are per env (MetaWorld's official route is 100 env
-    steps, the others 30); an env without its entry is a `ConfigError` naming the key."""
+def _entry(table: dict[str, Any], key: str, env: str) -> Any:
+    """A per-env config entry; a missing one is a `ConfigError` naming the key."""
+    if env not in table:
+        raise ConfigError(
+            f"config key '{key}': expected an entry for closed-loop env '{env}', "
+            f"got entries for {sorted(table)}"
+        )
+    return table[env]
+
+
+def study_params(config: dict[str, Any], env: str, study: str = "closed_loop") -> dict[str, Any]:
+    """One env's closed-loop study at the configured scale, as the rule's plain params:
+    `closed_loop` (the masking study: a k sweep on the first seed, a confirmation on the
+    others) or `cadence` (the encoder-swap audit: every seed at its `ks`, its own budget).
+    Episode lengths are per env (MetaWorld's official route is 100 env steps, the others 30)
+    and so are episode counts; an env without its entry is a `ConfigError` naming the key."""
     scale = config["scale"]
-    cl, counts = config["closed_loop"], config["scales"][scale]["closed_loop"]
-    for key, table in (
-        ("closed_loop.steps", cl["steps"]),
-        (f"scales.{scale}.closed_loop.episodes", counts["episodes"]),
-    ):
-        if env not in table:
-            raise ConfigError(
-                f"config key '{key}': expected an entry for closed-loop env '{env}' "
-                f"(closed_loop.envs), got entries for {sorted(table)}"
-            )
+    cl, counts = config["closed_loop"], config["scales"][scale][study]
+    ks = (counts["sweep_ks"], counts["confirm_ks"]) if study == "closed_loop" else (
+        config["cadence"]["ks"], config["cadence"]["ks"]
+    )  # fmt: skip
     return {
         "env": env,
         "seeds": counts["seeds"],
-        "episodes": counts["episodes"][env],
-        "sweep_ks": counts["sweep_ks"],
-        "confirm_ks": counts["confirm_ks"],
-        "steps": cl["steps"][env],
+        "episodes": _entry(counts["episodes"], f"scales.{scale}.{study}.episodes", env),
+        "sweep_ks": ks[0],
+        "confirm_ks": ks[1],
+        "steps": _entry(cl["steps"], "closed_loop.steps", env),
         "objective": cl["objective"],
         "planner": counts["planner"],
     }

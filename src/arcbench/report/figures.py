@@ -181,6 +181,30 @@ def replan_k(frame: pd.DataFrame) -> Figure:
     return fig
 
 
+def vjepa_replan_k(frame: pd.DataFrame) -> Figure:
+    """Figure 6: success at k=1 and k=6 per domain and backbone, with the seed-level 95%
+    intervals of Table 7."""
+    envs = list(dict.fromkeys(frame["env"]))
+    fig = Figure(figsize=(4.2 * len(envs), 3.4), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(envs)))
+    for ax, env in zip(axes, envs, strict=True):
+        rows = frame[frame["env"] == env]
+        for i, row in enumerate(rows.itertuples(index=False)):
+            rate = np.array([row.k1_rate, row.k6_rate]) * 100
+            low = np.array([row.k1_ci_low, row.k6_ci_low]) * 100
+            high = np.array([row.k1_ci_high, row.k6_ci_high]) * 100
+            x = np.array([1, 6]) + (i - (len(rows) - 1) / 2) * 0.15  # side by side
+            ax.errorbar(x, rate, yerr=[rate - low, high - rate], marker="o", capsize=3,
+                        label=row.backbone)  # fmt: skip
+        ax.set_xticks([1, 6])
+        ax.set_xlabel("replan interval k (chunks)")
+        ax.set_ylabel("success rate (%)")
+        ax.set_ylim(-2, 102)
+        ax.set_title(_label(env, ENV_NAMES))
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=3)
+    return fig
+
+
 def frame_strips(
     axes: np.ndarray,
     frames: np.ndarray,
@@ -220,7 +244,18 @@ FIGURES = {
     "topology_stress": (topology_stress, ("env", "scorer", *WRONG_HIT, *REGRET)),
     "cem_budget": (cem_budget, ("env", "budget", "scorer", "mean_regret", "ci_low", "ci_high")),
     "replan_k": (replan_k, ("env", "group", "k", "rate", "wilson_low", "wilson_high")),
+    "vjepa_replan_k": (
+        vjepa_replan_k,
+        ("env", "backbone", *(f"k{k}_{c}" for k in (1, 6) for c in ("rate", "ci_low", "ci_high"))),
+    ),
 }
+# a figure drawn from a table of another name (Figure 6 from Table 7)
+TABLES = {"vjepa_replan_k": "vjepa_masking"}
+
+
+def table_of(figure: str) -> str:
+    """The table figure `figure` is drawn from."""
+    return TABLES.get(figure, figure)
 
 
 def draw(name: str, table: str) -> tuple[bytes, bytes]:

@@ -23,6 +23,11 @@ def leakage_inputs(wildcards):
             + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
             + [e[k] for e in masking_entries(wildcards) for k in ("episodes", "probe")]
+            + (
+                [e["episodes"] for e in cadence_entries(wildcards)]
+                if MODEL == "local"
+                else []
+            )
         )
     if wildcards.model == "probe":
         return probe_outputs(wildcards.env)
@@ -31,4 +36,12 @@ def leakage_inputs(wildcards):
     if wildcards.model == "masking":  # the planner's episodes, and its diagnostic probe
         where = {"env": wildcards.env, "model": MODEL}
         return [path("episodes", **where), path("mirage_probe", **where)]
+    if (
+        wildcards.model == "cadence"
+    ):  # the planner's episodes with each swapped backbone
+        return [
+            e["episodes"]
+            for e in cadence_entries(wildcards)
+            if e["env"] == wildcards.env
+        ]
     return score_outputs([wildcards.model], envs=[wildcards.env])

@@ -76,7 +76,7 @@ def comparison_tables(wildcards=None):
     names = ["official_audits", "maze_mirage", "repair", "topology_stress"]
     names += ["masking", "mirage_enrichment", "replan_k"]
     if MODEL == "local":
-        names.append("vjepa_encoder_swap")
+        names += ["vjepa_encoder_swap", "vjepa_masking"]
     return {name: path("table_csv", table=name) for name in names}
 
 

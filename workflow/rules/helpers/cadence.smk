@@ -1,0 +1,32 @@
+# Input helpers and params of the cadence stage's rules (cadence.smk).
+
+
+def cadence_spec(wildcards):
+    """One env's cadence study at the configured scale, as plain params."""
+    return CADENCE[wildcards.env]
+
+
+def cadence_entries(wildcards):
+    """Every env x backbone of the encoder swap's closed loop (local models only)."""
+    return [
+        {
+            "env": env,
+            "backbone": variant,
+            "model": backbone_model(variant),
+            "episodes": path(
+                "cadence_episodes", env=env, model=backbone_model(variant)
+            ),
+        }
+        for env in VARIANT_ENVS
+        for variant in ENCODER_OBJECTIVES
+    ]
+
+
+def cadence_inputs(wildcards):
+    return [e["episodes"] for e in cadence_entries(wildcards)] + [
+        leakage_file("cadence", env) for env in VARIANT_ENVS
+    ]
+
+
+def cadence_settings(wildcards):
+    return {"level": config["audits"]["level"], "floor": config["cadence"]["floor"]}
