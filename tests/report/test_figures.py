@@ -112,3 +112,13 @@ def test_a_table_without_a_plotted_column_is_refused_by_name(tmp_path: Path) -> 
     _audits().iloc[0:0].to_csv(table, index=False)
     with pytest.raises(ArcbenchError, match="no rows to plot"):
         figures.draw("official_audits", str(table))
+
+
+def test_interval_errors_clip_a_bound_a_rounding_error_inside_its_value() -> None:
+    """A bound a rounding error inside its value gives a bar of length 0, not an error."""
+    import numpy as np
+
+    from arcbench.report.figures import interval_errors
+
+    got = interval_errors(np.array([0.0, 50.0]), np.array([1e-15, 40.0]), np.array([20.0, 60.0]))
+    assert (got >= 0).all() and got.tolist() == [[0.0, 10.0], [20.0, 10.0]]

@@ -70,7 +70,8 @@ def mcnemar_exact(b: int, c: int) -> float:
 def wilson_interval(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     """Wilson score interval for k successes out of n."""
     lo, hi = proportion_confint(k, n, alpha=1 - level, method="wilson")
-    return max(0.0, float(lo)), min(1.0, float(hi))  # the formula's rounding can leave 3e-17
+    # the bounds at 0 and n successes are exactly 0 and 1; the formula's rounding leaves 3e-17
+    return (0.0 if k == 0 else float(lo)), (1.0 if k == n else float(hi))
 
 
 def seeds_positive(

@@ -157,6 +157,13 @@ def cem_budget(frame: pd.DataFrame) -> Figure:
     return fig
 
 
+def interval_errors(value: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Error-bar lengths [2, n] of intervals around values. An interval's end can sit a rounding
+    error inside its value (a bound computed by a formula, a value read back from CSV), and
+    matplotlib refuses a negative length, so the lengths are clipped at 0."""
+    return np.clip(np.stack([value - low, high - value]), 0.0, None)
+
+
 def replan_k(frame: pd.DataFrame) -> Figure:
     """Figure 5: success against the replan interval k per domain - the first seed's sweep as a
     line, the pooled k=1 / k=6 confirmation as markers with Wilson 95% intervals."""
@@ -169,8 +176,8 @@ def replan_k(frame: pd.DataFrame) -> Figure:
         ax.plot(sweep["k"], 100 * sweep["rate"], marker="o", label="sweep (first seed)")
         conf = rows[rows["group"] == "confirmation"].sort_values("k")
         rate = 100 * conf["rate"].to_numpy(float)
-        err = [rate - 100 * conf["wilson_low"].to_numpy(float),
-               100 * conf["wilson_high"].to_numpy(float) - rate]  # fmt: skip
+        low, high = (100 * conf[c].to_numpy(float) for c in ("wilson_low", "wilson_high"))
+        err = interval_errors(rate, low, high)
         ax.errorbar(conf["k"], rate, yerr=err, fmt="s", capsize=4, label="all seeds (Wilson 95%)")
         ax.set_xticks(sorted(set(rows["k"])))
         ax.set_xlabel("replan interval k (chunks)")
@@ -194,7 +201,7 @@ def vjepa_replan_k(frame: pd.DataFrame) -> Figure:
             low = np.array([row.k1_ci_low, row.k6_ci_low]) * 100
             high = np.array([row.k1_ci_high, row.k6_ci_high]) * 100
             x = np.array([1, 6]) + (i - (len(rows) - 1) / 2) * 0.15  # side by side
-            ax.errorbar(x, rate, yerr=[rate - low, high - rate], marker="o", capsize=3,
+            ax.errorbar(x, rate, yerr=interval_errors(rate, low, high), marker="o", capsize=3,
                         label=row.backbone)  # fmt: skip
         ax.set_xticks([1, 6])
         ax.set_xlabel("replan interval k (chunks)")
