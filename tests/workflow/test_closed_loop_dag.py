@@ -42,7 +42,8 @@ def test_the_mirage_enrichment_is_built_and_labelled(smoke: Workflow) -> None:
     table = pd.read_csv(smoke.workdir / "results/tables/mirage_enrichment.csv")
     assert set(table["split"]) == {"median", "quartile"}
     labels = dict(zip(table["env"], table["label"], strict=False))
-    assert labels == {"pointmaze": "paper domain", "pusht": "beyond the paper"}
+    beyond = {env: "beyond the paper" for env in CLOSED_ENVS if env != "pointmaze"}
+    assert labels == {"pointmaze": "paper domain", **beyond}
     assert (table["high_n"] + table["low_n"] <= table["episodes"]).all()
     assert (table["ratio_ci_low"] > 0).all()  # zero cells still give a finite interval
 
