@@ -89,9 +89,10 @@ def study_params(config: dict[str, Any], env: str, study: str = "closed_loop") -
     and so are episode counts; an env without its entry is a `ConfigError` naming the key."""
     scale = config["scale"]
     cl, counts = config["closed_loop"], config["scales"][scale][study]
-    ks = (counts["sweep_ks"], counts["confirm_ks"]) if study == "closed_loop" else (
-        config["cadence"]["ks"], config["cadence"]["ks"]
-    )  # fmt: skip
+    if study == "closed_loop":
+        ks = (counts["sweep_ks"], counts["confirm_ks"])
+    else:  # the cadence audit runs the same ks on every seed
+        ks = (config["cadence"]["ks"], config["cadence"]["ks"])
     return {
         "env": env,
         "seeds": counts["seeds"],
