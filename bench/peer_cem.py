@@ -5,8 +5,9 @@ in one process on the same costs, in plans per second. `make bench` runs it in .
 Two costs. A cheap analytic one (squared distance of every planned action to a fixed target;
 horizon 5, 300 samples, 30 iterations, 30 elites: the peer's defaults), where the planners' own
 bookkeeping is what differs: goal ours >= 2x its plans/s, printed beside the bound no planner
-can beat (drawing the same noise and evaluating the same cost, nothing else). And the local Push-T-sized world
-model's latent cost at the paper's masking budget, where the unroll dominates: ~1x expected.
+can beat (drawing the same noise and evaluating the same cost, nothing else). And the local
+Push-T-sized world model's latent cost at the paper's masking budget, where the unroll
+dominates: ~1x expected.
 
 Why the peer's package is registered bare: `stable_worldmodel/__init__.py` imports its data and
 env stack (torchvision, lancedb, ...), and the only torchvision wheels this machine's registries

@@ -55,6 +55,15 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "figure_png": ("figure", "results/figures/{figure}.png"),
 }
 
+# A figure is drawn from the table of its name, unless named here (Figure 6 from Table 7).
+FIGURE_TABLES = {"vjepa_replan_k": "vjepa_masking"}
+
+
+def table_of(figure: str) -> str:
+    """The table figure `figure` is drawn from."""
+    return FIGURE_TABLES.get(figure, figure)
+
+
 # For the rules: `PATHS.anchors` is the template string Snakemake matches wildcards against.
 PATHS = SimpleNamespace(**{name: template for name, (_, template) in TEMPLATES.items()})
 _WILDCARD = re.compile(r"\{(\w+)\}")

@@ -12,9 +12,10 @@ import torch
 from tiny import tiny_model
 
 from arcbench.envs.wall import WallEnv
+from arcbench.formats.tables import ORACLE_OBJECTIVE as SIMULATOR
 from arcbench.planning.cem import CEMConfig
 from arcbench.planning.diagnosis import run_diagnosis, variants
-from arcbench.planning.episodes import SIMULATOR, SimulatorCost, run_episode
+from arcbench.planning.episodes import SimulatorCost, run_episode
 from arcbench.planning.study import StudySpec, episode_anchor
 
 PARAMS = {"env": "wall", "seeds": [100], "episodes": 2, "sweep_ks": [1, 4], "confirm_ks": [1, 4],

@@ -14,7 +14,8 @@ from conftest import REPO, Workflow, copy_repo, make_checkpoint_source, schedule
 
 from arcbench.infra.config import load_yaml
 from arcbench.infra.store import sha256_file
-from arcbench.report.figures import FIGURES, table_of
+from arcbench.layout import table_of
+from arcbench.report.figures import FIGURES
 
 CHECKPOINT = "resources/checkpoints/local_test.pth"
 

@@ -66,9 +66,8 @@ LOCKS = (
     if Path(config["locks"]).is_absolute() or REPO.resolve() == Path.cwd().resolve()
     else REPO / config["locks"]
 )
-# The figures, each named for the table it draws unless FIGURE_TABLES names another
-# (arcbench.report.figures.FIGURES and .TABLES; not imported here, so that parsing the DAG does
-# not load matplotlib).
+# The figures, each drawn from the table `layout.table_of` names (arcbench.report.figures.FIGURES;
+# not imported here, so that parsing the DAG does not load matplotlib).
 FIGURES = (
     "official_audits",
     "topology_stress",
@@ -76,7 +75,6 @@ FIGURES = (
     "replan_k",
     "vjepa_replan_k",
 )
-FIGURE_TABLES = {"vjepa_replan_k": "vjepa_masking"}
 # The encoder-swap variants: only the frozen backbone's pre-training changes.
 ENCODER_OBJECTIVES = {"dinov2": "image", "vjepa": "video", "random": "none"}
 BACKBONES = {

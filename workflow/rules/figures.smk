@@ -6,9 +6,7 @@ include: "helpers/figures.smk"
 
 rule figure:
     input:
-        lambda wildcards: path(
-            "table_csv", table=FIGURE_TABLES.get(wildcards.figure, wildcards.figure)
-        ),
+        lambda wildcards: path("table_csv", table=layout.table_of(wildcards.figure)),
     output:
         pdf=P.figure_pdf,
         png=P.figure_png,

@@ -22,7 +22,7 @@ from arcbench.envs.base import Env
 from arcbench.formats import tables
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig
-from arcbench.planning.episodes import SIMULATOR, run_episode
+from arcbench.planning.episodes import run_episode
 from arcbench.planning.study import StudySpec, episode_anchor
 
 
@@ -30,7 +30,7 @@ from arcbench.planning.study import StudySpec, episode_anchor
 class Variant:
     """One re-planning of the diagnosis episodes."""
 
-    objective: str  # the study's latent objective, or SIMULATOR (the oracle)
+    objective: str  # the study's latent objective, or tables.ORACLE_OBJECTIVE
     budget: str  # "masking" or "official"
     planner: CEMConfig
     k: int
@@ -40,7 +40,7 @@ def variants(spec: StudySpec, official: CEMConfig) -> list[Variant]:
     """Both objectives at the masking budget (k=1 and k=H) and at the official one (k=H)."""
     return [
         variant
-        for objective in (spec.objective, SIMULATOR)
+        for objective in (spec.objective, tables.ORACLE_OBJECTIVE)
         for variant in (
             Variant(objective, "masking", spec.planner, 1),
             Variant(objective, "masking", spec.planner, spec.planner.horizon),

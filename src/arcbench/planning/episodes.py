@@ -70,10 +70,6 @@ class LatentCost:
         return self.objective(vis, prop, self.goal_v, self.goal_p, self.model.alpha).float()
 
 
-# The oracle objective of the planning diagnosis: every sample executed in the simulator
-SIMULATOR = tables.ORACLE_OBJECTIVE
-
-
 class SimulatorCost:
     """The oracle: each sample executed in the real simulator from the current state, its true
     cost to the goal - what a planner with a perfect world model and the true cost would see.
@@ -101,7 +97,7 @@ def planning_cost(
     model: WorldModel, env: Env, goal: np.ndarray, objective: str
 ) -> LatentCost | SimulatorCost:
     """The cost a plan is scored by: the model's latent objective, or the diagnosis' oracle."""
-    if objective == SIMULATOR:
+    if objective == tables.ORACLE_OBJECTIVE:
         return SimulatorCost(model, env, goal)
     return LatentCost(model, env, goal, objective)
 

@@ -164,6 +164,15 @@ def interval_errors(value: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.
     return np.clip(np.stack([value - low, high - value]), 0.0, None)
 
 
+def _success_axes(ax, env: str, ks: list[int]) -> None:
+    """The axes of a success-against-k panel (Figures 5 and 6)."""
+    ax.set_xticks(ks)
+    ax.set_xlabel("replan interval k (chunks)")
+    ax.set_ylabel("success rate (%)")
+    ax.set_ylim(-2, 102)
+    ax.set_title(_label(env, ENV_NAMES))
+
+
 def replan_k(frame: pd.DataFrame) -> Figure:
     """Figure 5: success against the replan interval k per domain - the first seed's sweep as a
     line, the pooled k=1 / k=6 confirmation as markers with Wilson 95% intervals."""
@@ -179,11 +188,7 @@ def replan_k(frame: pd.DataFrame) -> Figure:
         low, high = (100 * conf[c].to_numpy(float) for c in ("wilson_low", "wilson_high"))
         err = interval_errors(rate, low, high)
         ax.errorbar(conf["k"], rate, yerr=err, fmt="s", capsize=4, label="all seeds (Wilson 95%)")
-        ax.set_xticks(sorted(set(rows["k"])))
-        ax.set_xlabel("replan interval k (chunks)")
-        ax.set_ylabel("success rate (%)")
-        ax.set_ylim(-2, 102)
-        ax.set_title(_label(env, ENV_NAMES))
+        _success_axes(ax, env, sorted(set(rows["k"])))
     fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
     return fig
 
@@ -203,11 +208,7 @@ def vjepa_replan_k(frame: pd.DataFrame) -> Figure:
             x = np.array([1, 6]) + (i - (len(rows) - 1) / 2) * 0.15  # side by side
             ax.errorbar(x, rate, yerr=interval_errors(rate, low, high), marker="o", capsize=3,
                         label=row.backbone)  # fmt: skip
-        ax.set_xticks([1, 6])
-        ax.set_xlabel("replan interval k (chunks)")
-        ax.set_ylabel("success rate (%)")
-        ax.set_ylim(-2, 102)
-        ax.set_title(_label(env, ENV_NAMES))
+        _success_axes(ax, env, [1, 6])
     fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=3)
     return fig
 
@@ -256,13 +257,6 @@ FIGURES = {
         ("env", "backbone", *(f"k{k}_{c}" for k in (1, 6) for c in ("rate", "ci_low", "ci_high"))),
     ),
 }
-# a figure drawn from a table of another name (Figure 6 from Table 7)
-TABLES = {"vjepa_replan_k": "vjepa_masking"}
-
-
-def table_of(figure: str) -> str:
-    """The table figure `figure` is drawn from."""
-    return TABLES.get(figure, figure)
 
 
 def draw(name: str, table: str) -> tuple[bytes, bytes]:

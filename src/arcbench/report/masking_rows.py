@@ -18,6 +18,12 @@ def _episodes(entry: Entry) -> Any:
 
 # Table 6's domains in the paper; Wall and MetaWorld rows are beyond it
 PAPER_DOMAINS = ("pointmaze", "pusht")
+PAPER = "paper domain"
+
+
+def domain_label(env: str, paper_domains: tuple[str, ...]) -> str:
+    """Whether a row's env is one of the paper's domains for that table, or beyond it."""
+    return PAPER if env in paper_domains else "beyond the paper"
 
 
 def masking(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
@@ -27,7 +33,7 @@ def masking(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, An
         {
             "env": e["env"],
             "model": e["model"],
-            "label": "paper domain" if e["env"] in PAPER_DOMAINS else "beyond the paper",
+            "label": domain_label(e["env"], PAPER_DOMAINS),
             **masking_row(_episodes(e), level, resamples, seed),
         }
         for e in entries
@@ -44,7 +50,7 @@ def replan_k(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, A
 
 
 # the paper's domain for the enrichment (PointMaze); any other env is a row beyond it
-ENRICHMENT_DOMAIN = "pointmaze"
+ENRICHMENT_DOMAINS = ("pointmaze",)
 
 
 def enrichment(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
@@ -53,7 +59,7 @@ def enrichment(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str,
     rows = []
     for e in entries:
         probe = tables.read("mirage_probe", e["probe"]).to_pandas()
-        label = "paper domain" if e["env"] == ENRICHMENT_DOMAIN else "beyond the paper"
+        label = domain_label(e["env"], ENRICHMENT_DOMAINS)
         for row in enrichment_rows(_episodes(e), probe, settings["level"]):
             rows.append({"env": e["env"], "model": e["model"], "label": label, **row})
     return rows
@@ -61,7 +67,7 @@ def enrichment(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str,
 
 def _cells(row: dict[str, Any]) -> dict[str, str]:
     n = row["pairs"]
-    beyond = "" if row["label"] == "paper domain" else " (beyond the paper)"
+    beyond = "" if row["label"] == PAPER else " (beyond the paper)"
     return {
         "domain": f"{row['env']}{beyond}",
         "k1": f"{row['k1_success']}/{n} ({100 * row['k1_rate']:.1f}\\%)",
