@@ -17,6 +17,7 @@ include: "workflow/rules/leakage.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/closed_loop.smk"
 include: "workflow/rules/cadence.smk"
+include: "workflow/rules/gap.smk"
 include: "workflow/rules/figures.smk"
 
 

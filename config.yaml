@@ -153,12 +153,22 @@ closed_loop:
 # of the encoder swap (Push-T, MetaWorld), predictor, objective and CEM budget held fixed; the
 # k1/k6 ratio is "degenerate" where k=6 success is 0 or k=1 success is below `floor`.
 cadence: {ks: [1, 6], floor: 0.10}
+# The fixed-candidate-to-closed-loop gap (section 5.2): the action-only localizability probe
+# (one per plan length, fitted on the train pool's prefixes executed in the simulator) in the
+# CEM loop of the masking study's env and budget at k; each planner is the probe cost's weight
+# (0 = raw CEM; mixtures standardise both costs per candidate set; 1 = pure probe-guided CEM).
+gap:
+  envs: [pointmaze]
+  k: 1
+  planners: {raw: 0.0, mix25: 0.25, mix50: 0.5, probe: 1.0}
+  probe: {family: extra_trees, n_estimators: 100, min_samples_leaf: 1} # the paper's PointMaze probe family
 # Counts per scale (never in code). Pools: per env and split, the pool seeds (disjoint across
 # splits) and anchors per seed. FourRooms pool seeds also pick the door layout.
 scales:
   smoke:
     closed_loop: {seeds: [100, 101], episodes: {pointmaze: 1, pusht: 1, wall: 1, metaworld: 1}, sweep_ks: [1, 6], confirm_ks: [1, 6], planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}, diagnosis: {episodes: 1, planner: {iterations: 3, samples: 12, elites: 3, horizon: 6}}}
     cadence: {seeds: [200, 201], episodes: {pusht: 1, metaworld: 1}, planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}}
+    gap: {episodes: {raw: 1, mix25: 1, mix50: 1, probe: 1}} # per closed-loop seed
     training: {encoder_steps: 20, predictor_epochs: 1, undertraining_epochs: [2]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
@@ -175,6 +185,7 @@ scales:
   default:
     closed_loop: {seeds: [100, 101, 102], episodes: {pointmaze: 6, pusht: 6, wall: 6, metaworld: 2}, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}, diagnosis: {episodes: 3, planner: {iterations: 30, samples: 300, elites: 10, horizon: 6}}}
     cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 2, metaworld: 1}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
+    gap: {episodes: {raw: 4, mix25: 4, mix50: 4, probe: 4}}
     training: {encoder_steps: 400, predictor_epochs: 6, undertraining_epochs: [1, 2, 20]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -191,6 +202,7 @@ scales:
   paper:
     closed_loop: {seeds: [100, 101, 102], episodes: {pointmaze: 48, pusht: 48, wall: 48, metaworld: 48}, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}, diagnosis: {episodes: 12, planner: {iterations: 30, samples: 300, elites: 10, horizon: 6}}}
     cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 24, metaworld: 12}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
+    gap: {episodes: {raw: 16, mix25: 16, mix50: 16, probe: 4}} # 48 and 12 over the 3 seeds, as the paper
     training: {encoder_steps: 6000, predictor_epochs: 50, undertraining_epochs: [1, 5, 10, 25]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}

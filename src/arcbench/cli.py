@@ -157,7 +157,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from arcbench.planning.study import replay_stored
     from arcbench.pools.candidates import env_settings
 
-    where = {"env": args.env, "model": args.model}
+    where = {"env": args.env, "model": args.model, "planner": args.planner}  # planner: gap only
     prefix = "" if args.study == "masking" else f"{args.study}_"
     episodes = tables.read("episodes", layout.path(f"{prefix}episodes", args.results, **where))
     trajectories = dict(np.load(layout.path(f"{prefix}trajectories", args.results, **where)))
@@ -260,8 +260,9 @@ def _replay_command(sub: Any) -> None:
     rep.add_argument("--env", required=True)
     rep.add_argument("--model", default="local")
     rep.add_argument(
-        "--study", choices=("masking", "cadence"), default="masking", help="whose episodes"
+        "--study", choices=("masking", "cadence", "gap"), default="masking", help="whose episodes"
     )
+    rep.add_argument("--planner", default="raw", help="the closed-loop gap's planner (--study gap)")
     rep.add_argument("--results", default="results", help="the workflow's results folder")
     rep.add_argument("--config", default="config.yaml", help="for the simulator settings")
     rep.set_defaults(func=cmd_replay)

@@ -44,6 +44,16 @@ TEMPLATES: dict[str, tuple[str, str]] = {
         "results/closed_loop/cadence/{env}/{model}/trajectories.npz",
     ),
     "diagnosis": ("episodes", "results/closed_loop/diagnosis/{env}/{model}/episodes.parquet"),
+    # the closed-loop gap: the probe's training data (train prefixes executed), each planner's
+    "gap_probe": ("probe", "results/closed_loop/gap/{env}/train_prefixes.npz"),
+    "gap_episodes": (
+        "episodes",
+        "results/closed_loop/gap/{env}/{model}/{planner}/episodes.parquet",
+    ),
+    "gap_trajectories": (
+        "episodes",
+        "results/closed_loop/gap/{env}/{model}/{planner}/trajectories.npz",
+    ),
     "reproducibility": ("audit", "results/audits/reproducibility.json"),
     "leakage": ("audit", "results/audits/leakage/{model}/{env}.json"),
     "leakage_all": ("audit", "results/audits/leakage.json"),

@@ -170,6 +170,20 @@ def test_probe_may_read_train_and_val_costs_only(work: Path) -> None:
     assert not audit([Audited("c", "3", record("test"), None)], records)["ok"]
 
 
+@pytest.mark.parametrize("rule", ["gap_probe", "gap_episodes"])
+def test_the_closed_loop_gaps_probe_jobs_may_read_train_costs_only(work: Path, rule: str) -> None:
+    def record(split: str) -> dict:
+        path = f"results/candidates/pointmaze/{split}/costs.parquet"
+        return {"rule": rule, "wildcards": {"env": "pointmaze"}, "opened": [],
+                "inputs": [{"path": path}]}  # fmt: skip
+
+    records = _records(work)
+    assert audit([Audited("a", "1", record("train"), None)], records)["ok"]
+    for i, split in enumerate(("val", "test")):
+        [leak] = audit([Audited("b", str(i), record(split), None)], records)["leaks"]
+        assert leak["role"] == "costs" and leak["split"] == split
+
+
 def test_untraced_or_unknown_jobs_are_failures_not_passes(work: Path) -> None:
     record = {"rule": "score", "wildcards": {}, "inputs": []}
     records = _records(work)

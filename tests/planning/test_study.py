@@ -23,9 +23,9 @@ def test_runs_pair_every_k_on_each_episode_and_sweep_the_first_seed() -> None:
 
 def test_episode_seeds_must_be_disjoint_from_the_pools() -> None:
     spec = StudySpec.from_params(PARAMS)
-    check_disjoint(spec, {"test": [0, 1]})
+    check_disjoint(spec.env, spec.seeds, {"test": [0, 1]})
     with pytest.raises(PlanningError, match="overlap the 'test' pool's seeds \\[0, 101\\]"):
-        check_disjoint(spec, {"test": [0, 101]})
+        check_disjoint(spec.env, spec.seeds, {"test": [0, 101]})
 
 
 def test_study_params_are_per_env_and_a_missing_entry_names_its_key() -> None:

@@ -140,7 +140,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     score_jobs = len(scored) + variants
     closed_envs = len(config["closed_loop"]["envs"])  # one episodes job and audit per env
     cadence_envs = 2  # Push-T, MetaWorld: one episodes job per backbone, one audit per env
-    audits = score_jobs + probe_envs + topology + closed_envs + cadence_envs  # per model x env
+    gap_envs = len(config["gap"]["envs"])  # one probe-data job, audit per env; one per planner
+    audits = score_jobs + probe_envs + topology + closed_envs + cadence_envs + gap_envs
 
     def one(*names: str) -> dict[str, int]:
         return {name: 1 for name in names}
@@ -166,6 +167,22 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "cadence_episodes": cadence_envs * 3,  # the three local backbones of the encoder swap
         **one("vjepa_masking", "leakage_audit_all", "paper_comparison"),
     }
+
+    gap_planners = {  # the closed-loop gap's planners and what reads them
+        "gap_episodes": gap_envs * len(config["gap"]["planners"]),
+        "leakage_audit": gap_envs,
+        **one("closed_loop_gap", "leakage_audit_all", "paper_comparison"),
+    }
+    gap = {"gap_probe": gap_envs, **gap_planners}  # and the probe's data, executed prefixes
+
+    def plus(*parts: dict[str, int]) -> dict[str, int]:
+        """Jobs of several chains together: leakage audits add up, every other job runs once."""
+        merged: dict[str, int] = {}
+        for part in parts:
+            for name, n in part.items():
+                add = name == "leakage_audit" and name in merged
+                merged[name] = merged[name] + n if add else max(merged.get(name, 0), n)
+        return merged
 
     model_tables = one(
         "undertraining_table",
@@ -195,6 +212,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         **{k: 1 for k in model_tables},
         **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
         **one("masking", "replan_k", "mirage_enrichment", "figure_examples", "vjepa_masking"),
+        "closed_loop_gap": 1,
     }
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
@@ -202,13 +220,16 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/infra/tracing.py": {},  # infrastructure: how opens are recorded
         "src/arcbench/infra/job.py": {},  # infrastructure: the job contract
         "src/arcbench/layout.py": leakage_chain,  # the artifact roles the audit reads
-        "src/arcbench/audit/metrics.py": {  # the first-plan probe ranks by it too
-            **model_tables,
-            **probe_chain,
-            **first_plan,
-            "leakage_audit": probe_envs + closed_envs,
-            **one("topology_stress", "figure_examples"),
-        },
+        "src/arcbench/audit/metrics.py": plus(  # the first-plan probe ranks by it too
+            {
+                **model_tables,
+                **probe_chain,
+                **first_plan,
+                "leakage_audit": probe_envs + closed_envs,
+                **one("topology_stress", "figure_examples"),
+            },
+            gap,  # the action-only probe is one of the probe's families
+        ),
         "src/arcbench/audit/summaries.py": one(
             "undertraining_table",
             "family_decomposition",
@@ -228,7 +249,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **one("figure_examples", "figure_masking_example"),
         },
         "src/arcbench/report/examples.py": one("figure_examples"),
-        "src/arcbench/probe/models.py": probe_chain,
+        "src/arcbench/probe/models.py": plus(probe_chain, gap),
         "src/arcbench/audit/budget.py": one("cem_budget"),
         "src/arcbench/probe/repair.py": one(
             "probe_reruns", "repair_table", "selection_audit", "paper_comparison"
@@ -238,6 +259,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **after_scores,
             **closed_loop,
             **cadence,
+            **gap,  # the probe's data job reuses the planner's action conversion
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
             **one("topology_stress", "figure_examples"),
             "leakage_audit": audits,
@@ -263,7 +285,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **after_scores,
             **closed_loop,
             **cadence,
-            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs,
+            **gap_planners,
+            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs + gap_envs,
             "figure_examples": 1,
         },
         "src/arcbench/envs/wall.py": {
@@ -283,7 +306,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **after_scores,
             **closed_loop,
             **cadence,
-            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs,
+            **gap,
+            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs + gap_envs,
             "figure_examples": 1,
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via the job
@@ -296,13 +320,17 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **after_scores,
             **closed_loop,
             **cadence,
+            **gap,
             "leakage_audit": audits,
         },
         "src/arcbench/planning/cem.py": {
             **closed_loop,
             **cadence,
-            "leakage_audit": closed_envs + cadence_envs,
+            **gap,
+            "leakage_audit": closed_envs + cadence_envs + gap_envs,
         },
+        "src/arcbench/planning/gap.py": gap_planners,
+        "src/arcbench/audit/closed_loop_gap.py": one("closed_loop_gap", "paper_comparison"),
         "src/arcbench/audit/cadence.py": one("vjepa_masking", "paper_comparison"),
         "src/arcbench/planning/mirage.py": {
             **first_plan,

@@ -17,6 +17,7 @@ try:
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint
     from arcbench.models.official import official_arch, official_data_stats
+    from arcbench.planning.gap import gap_params
     from arcbench.planning.study import study_params
     from arcbench.pools.candidates import env_settings as pool_env_settings
     from arcbench.pools.candidates import spec_from_config
@@ -42,15 +43,19 @@ try:
         for split in splits
     }
     CADENCE = {env: study_params(config, env, "cadence") for env in VARIANT_ENVS}
-    STUDIES = (
-        {  # the closed-loop envs' studies, and the diagnosed envs' (it re-plans them)
-            env: study_params(config, env)
-            for env in {
-                *config["closed_loop"]["envs"],
-                *config["closed_loop"]["diagnosis_envs"],
-            }
+    STUDIES = {  # the closed-loop envs' studies, the diagnosed and the gap envs' (they re-plan them)
+        env: study_params(config, env)
+        for env in {
+            *config["closed_loop"]["envs"],
+            *config["closed_loop"]["diagnosis_envs"],
+            *config["gap"]["envs"],
         }
-    )
+    }
+    GAP = {  # the closed-loop gap: each planner's episodes per env
+        (env, planner): gap_params(config, STUDIES[env], planner)
+        for env in config["gap"]["envs"]
+        for planner in config["gap"]["planners"]
+    }
 except ConfigError as err:
     raise WorkflowError(str(err))
 
@@ -125,5 +130,6 @@ wildcard_constraints:
     figure="|".join(FIGURES),
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
-    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic|masking|cadence",
+    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic|masking|cadence|gap",
+    planner="|".join(config["gap"]["planners"]),
     variant="dinov2|vjepa|random",

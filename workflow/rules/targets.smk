@@ -85,5 +85,6 @@ def all_targets():
         + table_outputs(
             "masking", "replan_k", "mirage_enrichment", "planning_diagnosis"
         )
+        + table_outputs("closed_loop_gap")
         + [path(f"figure_{ext}", figure=f) for f in figures for ext in ("pdf", "png")]
     )

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop, cadence]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop, cadence, gap]
 properties:
   scale:
     description: which counts to use
@@ -91,8 +91,15 @@ properties:
       ".*":
         type: object
         additionalProperties: false
-        required: [pools, datasets, training, closed_loop, cadence]
+        required: [pools, datasets, training, closed_loop, cadence, gap]
         properties:
+          gap:
+            description: the closed-loop gap - episodes per closed-loop seed for each planner (raw must run at least every other planner's)
+            type: object
+            additionalProperties: false
+            required: [episodes]
+            properties:
+              episodes: {type: object, additionalProperties: {type: integer, minimum: 1}, minProperties: 1}
           cadence:
             description: the encoder-swap cadence audit - episode seeds (disjoint from the pools'), episodes per seed per env, the CEM budget
             type: object
@@ -262,6 +269,16 @@ properties:
     properties:
       ks: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2, uniqueItems: true}
       floor: {type: number, minimum: 0, maximum: 1}
+  gap:
+    description: the fixed-candidate-to-closed-loop gap (section 5.2); counts per scale in scales.<scale>.gap
+    type: object
+    additionalProperties: false
+    required: [envs, k, planners, probe]
+    properties:
+      envs: {description: closed-loop envs with a planar position (state dims 0-1), type: array, items: {enum: [pointmaze, wall]}, minItems: 1, uniqueItems: true}
+      k: {type: integer, minimum: 1}
+      planners: {description: planner name -> the probe cost's weight (raw must be 0), type: object, required: [raw], properties: {raw: {const: 0}}, additionalProperties: {type: number, minimum: 0, maximum: 1}}
+      probe: {description: the action-only probe's family and hyperparameters (arcbench.probe.models), type: object, required: [family]}
   closed_loop:
     description: the closed-loop masking study (Table 6, Figure 5); counts per scale in scales.<scale>.closed_loop
     type: object

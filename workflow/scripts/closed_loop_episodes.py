@@ -13,7 +13,7 @@ with job(snakemake) as j:
     p = snakemake.params
     configure_torch(j.threads, p.settings["device"])
     spec = StudySpec.from_params(p.study)
-    check_disjoint(spec, p.pool_seeds)
+    check_disjoint(spec.env, spec.seeds, p.pool_seeds)
     model = load_world_model(
         snakemake.input.encoder,
         snakemake.input.predictor,

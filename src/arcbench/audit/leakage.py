@@ -16,8 +16,9 @@ what those jobs read - their declared inputs and every file they opened at the O
 
 What a job may read is its rule's policy: a deployable score job may read no `costs` at all (they
 hold the true costs and the executed terminals); a probe job (the localizability probe) may read
-the costs of `train` and `val` only. A job without a policy, or a record without an OS-level
-trace, is itself a failure: an audit that cannot look is not a pass.
+the costs of `train` and `val` only, the closed-loop gap's probe jobs those of `train` only. A
+job without a policy, or a record without an OS-level trace, is itself a failure: an audit that
+cannot look is not a pass.
 """
 
 from __future__ import annotations
@@ -51,6 +52,10 @@ POLICIES: dict[str, Policy] = {
     # the planner in the loop: the model and the simulator (code), never a pool or its costs
     "masking_episodes": Policy(frozenset({"model", "checkpoint"})),
     "cadence_episodes": Policy(frozenset({"model", "checkpoint"})),
+    # the closed-loop gap: the action-only probe is fitted on train prefixes, executed and
+    # checked against the train costs; its planners read that data and the model, never val/test
+    "gap_probe": Policy(frozenset({"anchors", "candidates"}), frozenset({"train"})),
+    "gap_episodes": Policy(frozenset({"model", "checkpoint", "probe"}), frozenset({"train"})),
 }
 COSTS_RULE = "candidate_costs"
 

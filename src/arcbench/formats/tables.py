@@ -79,6 +79,7 @@ SORT_KEYS = {
     "costs": ["anchor_id", "cand_id"],
     "episodes": ["seed", "episode", "k"],
     "mirage_probe": ["seed", "episode"],
+    "gap_episodes": ["seed", "episode"],
     "diagnosis": ["objective", "budget", "k", "seed", "episode"],
 }
 EPISODES = pa.schema(
@@ -95,6 +96,17 @@ EPISODES = pa.schema(
         ("start", F64_LIST),
         ("goal", F64_LIST),
         ("plan_steps", pa.list_(pa.int64())),  # env steps executed after each plan
+    ]
+)
+# the closed-loop gap's baseline planner: raw CEM on the world model's objective alone
+RAW_PLANNER = "raw"
+GAP_EPISODES = pa.schema(  # the closed-loop gap: a planner's episodes and online agreement
+    [
+        *EPISODES,
+        ("planner", pa.string()),  # raw, a probe mixture, or pure probe-guided CEM
+        ("weight", pa.float64()),  # the probe's weight in the planning cost (0 = raw)
+        ("spearman", F64_LIST),  # per CEM iteration: Spearman of probe vs world-model costs
+        ("argmin_agree", pa.list_(pa.int64())),  # per CEM iteration: both pick the same sample
     ]
 )
 MIRAGE_PROBE = pa.schema(
@@ -135,6 +147,7 @@ SCHEMAS = {
     "terminals": TERMINALS,
     "episodes": EPISODES,
     "mirage_probe": MIRAGE_PROBE,
+    "gap_episodes": GAP_EPISODES,
     "diagnosis": DIAGNOSIS,
 }
 

@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import torch
 
 from arcbench.envs.base import Anchor, Env
 from arcbench.formats import tables
+from arcbench.models.normalisation import Normalisation
 from arcbench.models.objectives import OBJECTIVES
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig, PlanningError, plan
@@ -43,6 +45,15 @@ def noise_seed(seed: int, episode: int, plan_index: int) -> int:
     rerun of any episode is identical and no two plans share noise."""
     words = f"cem/{seed}/{episode}/{plan_index}".encode()
     return int.from_bytes(hashlib.sha256(words).digest()[:8], "little")
+
+
+def executed_actions(norm: Normalisation, env: Env, actions: torch.Tensor) -> np.ndarray:
+    """Samples [L, N, A] in normalised model actions -> what the env would execute, [N, L *
+    frameskip, a]: denormalised, split into env steps and clipped to the env's action box."""
+    executed = np.stack([norm.env_actions(a) for a in actions.transpose(0, 1).numpy()])
+    if env.action_box is not None:
+        executed = np.clip(executed, *env.action_box)
+    return executed
 
 
 class LatentCost:
@@ -84,9 +95,7 @@ class SimulatorCost:
         self.state = np.asarray(state)
 
     def __call__(self, actions: torch.Tensor) -> torch.Tensor:
-        executed = np.stack([self.norm.env_actions(a) for a in actions.transpose(0, 1).numpy()])
-        if self.env.action_box is not None:
-            executed = np.clip(executed, *self.env.action_box)
+        executed = executed_actions(self.norm, self.env, actions)
         n = len(executed)
         final = self.env.rollout(np.repeat(self.state[None], n, 0), executed)[:, -1]
         cost = self.env.true_cost(final, np.repeat(self.goal[None], n, 0))
@@ -102,6 +111,15 @@ def planning_cost(
     return LatentCost(model, env, goal, objective)
 
 
+class PlanCost(Protocol):
+    """What the planner scores samples with: re-pointed at the current state before each plan,
+    then called with every sample of an iteration ([L, N, A] normalised model actions -> [N])."""
+
+    def observe(self, state: np.ndarray) -> None: ...
+
+    def __call__(self, actions: torch.Tensor) -> torch.Tensor: ...
+
+
 def run_episode(
     model: WorldModel,
     env: Env,
@@ -113,13 +131,30 @@ def run_episode(
     seed: int,
     episode: int,
 ) -> Episode:
-    """Plan and execute one episode of `steps` env steps, replanning every `k` chunks."""
+    """Plan and execute one episode of `steps` env steps, replanning every `k` chunks, with the
+    planning objective `objective` (a latent objective, or the diagnosis' oracle)."""
+    cost = planning_cost(model, env, anchor.goal, objective)
+    return execute_episode(model, env, anchor, k, config, steps, cost, seed, episode)
+
+
+def execute_episode(
+    model: WorldModel,
+    env: Env,
+    anchor: Anchor,
+    k: int,
+    config: CEMConfig,
+    steps: int,
+    cost: PlanCost,
+    seed: int,
+    episode: int,
+) -> Episode:
+    """One episode under any `PlanCost` (the closed-loop gap's probe and mixtures plug in here;
+    the loop, its noise streams and the execution are the same for every cost)."""
     where = f"{env.name} episode {episode} (seed {seed}, k={k})"
     if not 1 <= k <= config.horizon:
         raise PlanningError(f"{where}: k must be in 1..horizon {config.horizon}")
     if steps % env.frameskip:
         raise PlanningError(f"{where}: {steps} env steps is not a multiple of {env.frameskip}")
-    cost = planning_cost(model, env, anchor.goal, objective)
     norm, action_dim = model.normalisation, env.action_dim * env.frameskip
     states, actions = [np.asarray(anchor.start, dtype=np.float64)], []
     done = plans = 0
@@ -128,9 +163,7 @@ def run_episode(
         cost.observe(states[-1])
         generator = torch.Generator().manual_seed(noise_seed(seed, episode, plans))
         chunks = plan(cost, length, action_dim, config, generator, k, f"{where} plan {plans}")
-        executed = norm.env_actions(chunks.numpy())
-        if env.action_box is not None:
-            executed = np.clip(executed, *env.action_box)
+        executed = executed_actions(norm, env, chunks[:, None])[0]
         states += list(env.rollout(states[-1][None], executed[None])[0, 1:])
         actions.append(executed)
         done += len(executed)

@@ -60,13 +60,15 @@ class StudySpec:
         ]
 
 
-def check_disjoint(spec: StudySpec, pool_seeds: dict[str, list[int]]) -> None:
+def check_disjoint(
+    env: str, episode_seeds: tuple[int, ...], pool_seeds: dict[str, list[int]]
+) -> None:
     """Episode seeds that overlap a pool's seeds are refused, naming the split and seeds."""
     for split, seeds in sorted(pool_seeds.items()):
-        shared = sorted(set(spec.seeds) & set(seeds))
+        shared = sorted(set(episode_seeds) & set(seeds))
         if shared:
             raise PlanningError(
-                f"{spec.env}: closed-loop episode seeds {list(spec.seeds)} overlap the '{split}' "
+                f"{env}: closed-loop episode seeds {list(episode_seeds)} overlap the '{split}' "
                 f"pool's seeds {seeds} (shared {shared}); episodes need a split of their own"
             )
 
@@ -135,37 +137,48 @@ def run_study(
     return done
 
 
-def episode_tables(
-    env: str, model: str, done: list[tuple[int, int, int, Anchor, Episode]]
-) -> tuple[bytes, bytes]:
-    """The episodes table (declared schema, sorted by seed, episode, k) and the executed
-    trajectories (`states` [rows, T + 1, S], `actions` [rows, T, a]) in the table's row order."""
-    done = sorted(done, key=lambda row: row[:3])
-    table = tables.to_bytes(
-        "episodes",
-        {
-            "env": [env] * len(done),
-            "model": [model] * len(done),
-            "seed": [d[0] for d in done],
-            "episode": [d[1] for d in done],
-            "k": [d[2] for d in done],
-            "success": [d[4].success for d in done],
-            "final_cost": [d[4].final_cost for d in done],
-            "plans": [d[4].plans for d in done],
-            "planner_queries": [d[4].planner_queries for d in done],
-            "start": [d[3].start for d in done],
-            "goal": [d[3].goal for d in done],
-            "plan_steps": [list(d[4].plan_steps) for d in done],
-        },
-        metadata={"scorer_class": "deployable", "model_name": model},
-    )
-    trajectories = arrays.npz_bytes(
+Done = list[tuple[int, int, int, Anchor, Episode]]  # (seed, episode, k, anchor, result)
+
+
+def episode_columns(env: str, model: str, done: Done) -> dict[str, list]:
+    """The columns of the `episodes` schema for episodes in row order (sorted by seed,
+    episode, k); the closed-loop gap's table adds its own to them."""
+    return {
+        "env": [env] * len(done),
+        "model": [model] * len(done),
+        "seed": [d[0] for d in done],
+        "episode": [d[1] for d in done],
+        "k": [d[2] for d in done],
+        "success": [d[4].success for d in done],
+        "final_cost": [d[4].final_cost for d in done],
+        "plans": [d[4].plans for d in done],
+        "planner_queries": [d[4].planner_queries for d in done],
+        "start": [d[3].start for d in done],
+        "goal": [d[3].goal for d in done],
+        "plan_steps": [list(d[4].plan_steps) for d in done],
+    }
+
+
+def trajectory_bytes(done: Done) -> bytes:
+    """The executed trajectories (`states` [rows, T + 1, S], `actions` [rows, T, a]) in the
+    episodes table's row order."""
+    return arrays.npz_bytes(
         {
             "states": np.stack([d[4].states for d in done]),
             "actions": np.stack([d[4].actions for d in done]),
         }
     )
-    return table, trajectories
+
+
+def episode_tables(env: str, model: str, done: Done) -> tuple[bytes, bytes]:
+    """The episodes table (declared schema, sorted by seed, episode, k) and its trajectories."""
+    done = sorted(done, key=lambda row: row[:3])
+    table = tables.to_bytes(
+        "episodes",
+        episode_columns(env, model, done),
+        metadata={"scorer_class": "deployable", "model_name": model},
+    )
+    return table, trajectory_bytes(done)
 
 
 def replay_stored(env: Env, episodes: Any, trajectories: dict[str, np.ndarray]) -> list[str]:

@@ -143,13 +143,19 @@ def fit(spec: dict[str, Any], train: Split, costs: pa.Table, seed: int, threads:
         target = tables.list_column(costs, "terminal")[:, :2] - train.start
     else:
         target = costs.column("true_cost").to_numpy()
-    estimator = _estimator(spec, seed, threads)
-    estimator.fit(_inputs(spec, train), target)
+    return Fitted(spec, fit_estimator(spec, _inputs(spec, train), target, seed, threads))
+
+
+def fit_estimator(
+    spec: dict[str, Any], inputs: np.ndarray, target: np.ndarray, seed: int, threads: int
+) -> Any:
+    """The estimator of `spec` fitted on `threads` threads, set to predict on one: trees are
+    built in parallel (each from its own seed: deterministic), but parallel prediction sums
+    the trees in completion order; one thread keeps the bytes identical."""
+    fitted = _estimator(spec, seed, threads).fit(inputs, target)
     if spec["family"] == "extra_trees":
-        # trees are built in parallel (each from its own seed: deterministic), but parallel
-        # prediction sums the trees in completion order; one thread keeps the bytes identical
-        estimator.set_params(n_jobs=1)
-    return Fitted(spec, estimator)
+        fitted.set_params(n_jobs=1)
+    return fitted
 
 
 def context_alignment(split: Split) -> np.ndarray:

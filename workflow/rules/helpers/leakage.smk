@@ -23,6 +23,7 @@ def leakage_inputs(wildcards):
             + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
             + [e[k] for e in masking_entries(wildcards) for k in ("episodes", "probe")]
+            + [f for env in config["gap"]["envs"] for f in gap_outputs(env)]
             + (
                 [e["episodes"] for e in cadence_entries(wildcards)]
                 if MODEL == "local"
@@ -33,6 +34,8 @@ def leakage_inputs(wildcards):
         return probe_outputs(wildcards.env)
     if wildcards.model == "diagnostic":
         return diagnostic_scores(wildcards.env)
+    if wildcards.model == "gap":  # the probe's train data and every planner's episodes
+        return gap_outputs(wildcards.env)
     if wildcards.model == "masking":  # the planner's episodes, and its diagnostic probe
         where = {"env": wildcards.env, "model": MODEL}
         return [path("episodes", **where), path("mirage_probe", **where)]

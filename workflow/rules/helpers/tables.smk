@@ -74,7 +74,7 @@ def audited(entries_of):
 def comparison_tables(wildcards=None):
     """Our tables that the paper comparison reads, by the name the paper data file uses."""
     names = ["official_audits", "maze_mirage", "repair", "topology_stress"]
-    names += ["masking", "mirage_enrichment", "replan_k"]
+    names += ["masking", "mirage_enrichment", "replan_k", "closed_loop_gap"]
     if MODEL == "local":
         names += ["vjepa_encoder_swap", "vjepa_masking"]
     return {name: path("table_csv", table=name) for name in names}

@@ -1,0 +1,168 @@
+"""The fixed-candidate-to-closed-loop gap (the paper's section 5.2): the action-only probe, which
+out-ranks the latent objective on fixed candidates, deployed inside the CEM loop.
+
+Setting (the paper does not state it; this is the issue's and the README says so): the masking
+study's env, CEM budget, episode seeds and paired episodes, at k = 1. Each planner is a weight
+w of the probe's cost: raw CEM (w = 0, the world model's objective alone, identical to the
+masking study's k = 1 episodes), the mixtures (both costs standardised per candidate set, then
+(1 - w) z(raw) + w z(probe)) and pure probe-guided CEM (w = 1). Whatever the planner, every
+iteration's sampled set is scored by both, so each episode also records the probe's agreement
+with the world model on the online candidate sets: the Spearman correlation of the two costs
+and whether both pick the same sample (argmin agreement).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+from scipy.stats import spearmanr
+
+from arcbench.envs.base import Env
+from arcbench.formats import tables
+from arcbench.infra.errors import ConfigError
+from arcbench.models.world_model import WorldModel
+from arcbench.planning.action_probe import ProbeCost
+from arcbench.planning.cem import CEMConfig
+from arcbench.planning.episodes import LatentCost, execute_episode
+from arcbench.planning.study import Done, episode_anchor, episode_columns, trajectory_bytes
+
+
+def standardise(cost: torch.Tensor) -> torch.Tensor:
+    """Zero mean, unit (population) std over one candidate set; a constant set is all zeros
+    (it orders nothing, so it must not dominate a mixture)."""
+    centred = cost - cost.mean()
+    std = centred.square().mean().sqrt()
+    return centred / std if std > 0 else torch.zeros_like(cost)
+
+
+def mix(raw: torch.Tensor, probe: torch.Tensor, weight: float) -> torch.Tensor:
+    """The mixed planning cost: the raw cost itself at w = 0 and the probe's at w = 1 (so those
+    planners are exactly raw and pure-probe CEM), else (1 - w) z(raw) + w z(probe)."""
+    if weight == 0:
+        return raw
+    if weight == 1:
+        return probe
+    return (1 - weight) * standardise(raw) + weight * standardise(probe)
+
+
+class GapCost:
+    """A planner's cost from the world model's objective and the probe's, recording per CEM
+    iteration the Spearman correlation of the two over the sampled set and argmin agreement."""
+
+    def __init__(self, latent: LatentCost, probe: ProbeCost, weight: float) -> None:
+        self.latent, self.probe, self.weight = latent, probe, weight
+        self.spearman: list[float] = []
+        self.agree: list[int] = []
+
+    def observe(self, state: np.ndarray) -> None:
+        self.latent.observe(state)
+        self.probe.observe(state)
+
+    def __call__(self, actions: torch.Tensor) -> torch.Tensor:
+        raw, probe = self.latent(actions), self.probe(actions)
+        rho = spearmanr(raw.numpy(), probe.numpy()).statistic
+        self.spearman.append(float(rho))  # NaN where a set's costs are constant
+        self.agree.append(int(torch.argmin(raw) == torch.argmin(probe)))
+        return mix(raw, probe, self.weight)
+
+
+@dataclass(frozen=True)
+class GapSpec:
+    """One planner's episodes of the gap study (plain params of the rule)."""
+
+    env: str
+    planner: str
+    weight: float
+    seeds: tuple[int, ...]
+    episodes: int  # per seed: episodes 0..episodes-1 of each seed, paired with raw CEM's
+    k: int
+    steps: int
+    objective: str
+    cem: CEMConfig
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any]) -> GapSpec:
+        return cls(
+            **{k: params[k] for k in ("env", "planner", "weight", "k", "steps", "objective")},
+            seeds=tuple(params["seeds"]),
+            episodes=int(params["episodes"]),
+            cem=CEMConfig(**params["cem"]),
+        )
+
+
+def gap_params(config: dict[str, Any], study: dict[str, Any], planner: str) -> dict[str, Any]:
+    """A planner's spec from the config and the env's masking study (`study_params`): raw CEM
+    must run every episode another planner runs (they are paired with it), else a ConfigError
+    naming the key."""
+    gap, counts = config["gap"], config["scales"][config["scale"]]["gap"]["episodes"]
+    key, raw = f"scales.{config['scale']}.gap.episodes", tables.RAW_PLANNER
+    if set(counts) != set(gap["planners"]) or raw not in counts:
+        raise ConfigError(
+            f"config key '{key}': expected an entry for each planner of gap.planners "
+            f"{sorted(gap['planners'])} (with '{raw}'), got {sorted(counts)}"
+        )
+    if any(n > counts[raw] for n in counts.values()):
+        raise ConfigError(
+            f"config key '{key}': '{raw}' must run at least as many episodes as every other "
+            f"planner (they are paired with its), got {counts}"
+        )
+    return {
+        "env": study["env"],
+        "planner": planner,
+        "weight": float(gap["planners"][planner]),
+        "seeds": study["seeds"],
+        "episodes": counts[planner],
+        "k": gap["k"],
+        "steps": study["steps"],
+        "objective": study["objective"],
+        "cem": study["planner"],
+    }
+
+
+def run_gap(
+    model: WorldModel,
+    env: Env,
+    spec: GapSpec,
+    probes: dict[int, Any],
+    root_seed: int,
+    progress: Callable[[int], object] | None = None,
+) -> tuple[Done, list[GapCost]]:
+    """Every episode of one planner, in table order, and the cost (with its records) each ran
+    under; starts, goals and noise streams are the masking study's (`episode_anchor`,
+    `noise_seed`), so raw CEM repeats its k = 1 episodes exactly."""
+    done, costs = [], []
+    for seed in spec.seeds:
+        for i in range(spec.episodes):
+            anchor = episode_anchor(env, root_seed, seed, i, spec.steps)
+            latent = LatentCost(model, env, anchor.goal, spec.objective)
+            probe = ProbeCost(probes, env, model.normalisation, anchor.goal)
+            cost = GapCost(latent, probe, spec.weight)
+            result = execute_episode(
+                model, env, anchor, spec.k, spec.cem, spec.steps, cost, seed, i
+            )
+            done.append((seed, i, spec.k, anchor, result))
+            costs.append(cost)
+            if progress is not None:
+                progress(1)
+    return done, costs
+
+
+def gap_tables(spec: GapSpec, model: str, done: Done, costs: list[GapCost]) -> tuple[bytes, bytes]:
+    """The planner's episodes table (schema `gap_episodes`: the masking columns plus the
+    planner, its weight and the per-iteration online agreement) and its trajectories."""
+    n = len(done)
+    columns = {
+        **episode_columns(spec.env, model, done),
+        "planner": [spec.planner] * n,
+        "weight": [spec.weight] * n,
+        "spearman": [c.spearman for c in costs],
+        "argmin_agree": [c.agree for c in costs],
+    }
+    table = tables.to_bytes(
+        "gap_episodes", columns, metadata={"scorer_class": "deployable", "model_name": model}
+    )
+    return table, trajectory_bytes(done)

@@ -1,0 +1,102 @@
+"""The closed-loop gap's planners on the real Wall simulator with a tiny world model: the mixing
+rule, the online agreement records, raw CEM repeating the masking study's episodes, and the
+config refusing planners that raw CEM does not pair."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pytest
+import torch
+from scipy.stats import spearmanr
+from test_action_probe import LINEAR, _pool
+from tiny import tiny_model
+
+from arcbench.envs.wall import WallEnv
+from arcbench.infra.errors import ConfigError
+from arcbench.planning.action_probe import ProbeCost, fit_probes, prefix_data
+from arcbench.planning.cem import CEMConfig
+from arcbench.planning.episodes import LatentCost, run_episode
+from arcbench.planning.gap import GapCost, GapSpec, gap_params, mix, run_gap, standardise
+from arcbench.planning.study import episode_anchor
+
+CEM = {"iterations": 2, "samples": 8, "elites": 3, "horizon": 6}
+
+
+def _z(x: np.ndarray) -> np.ndarray:
+    return (x - x.mean()) / x.std()
+
+
+def test_the_mixing_rule_standardises_both_costs_per_candidate_set() -> None:
+    raw = torch.tensor([3.0, 1.0, 2.0, 10.0])
+    probe = torch.tensor([0.1, 0.4, 0.2, 0.3])
+    assert mix(raw, probe, 0.0) is raw and mix(raw, probe, 1.0) is probe
+    expected = 0.75 * _z(raw.numpy()) + 0.25 * _z(probe.numpy())
+    np.testing.assert_allclose(mix(raw, probe, 0.25).numpy(), expected, rtol=1e-6)
+    # the units of either cost do not matter: an affine rescale leaves the mixture unchanged
+    torch.testing.assert_close(mix(100 * raw - 7, probe, 0.5), mix(raw, probe, 0.5))
+    # a constant set orders nothing: the mixture is the other cost's order
+    flat = torch.full((4,), 2.5)
+    assert torch.equal(standardise(flat), torch.zeros(4))
+    assert torch.equal(torch.argsort(mix(flat, probe, 0.5)), torch.argsort(probe))
+
+
+@pytest.fixture(scope="module")
+def probes() -> dict:
+    anchors, candidates, costs, *_ = _pool(40)
+    data = np.load(io.BytesIO(prefix_data(lambda s: WallEnv(), anchors, candidates, costs, "c")))
+    return fit_probes(dict(data), LINEAR, seed=0, threads=1)
+
+
+def test_gap_cost_records_spearman_and_argmin_agreement_on_every_set(probes: dict) -> None:
+    model, env = tiny_model(), WallEnv()
+    goal, state = np.array([20.0, 30.0]), np.array([13.0, 25.0])
+    latent = LatentCost(model, env, goal, "official_l2")
+    probe = ProbeCost(probes, env, model.normalisation, goal)
+    cost = GapCost(latent, probe, 0.5)
+    cost.observe(state)
+    samples = 0.3 * torch.randn(4, 16, 10, generator=torch.Generator().manual_seed(1))
+    mixed = cost(samples)
+    raw, predicted = latent(samples), probe(samples)
+    assert cost.spearman == [pytest.approx(spearmanr(raw, predicted).statistic)]
+    assert cost.agree == [int(torch.argmin(raw) == torch.argmin(predicted))]
+    torch.testing.assert_close(mixed, mix(raw, predicted, 0.5))
+
+
+def _spec(planner: str, weight: float) -> GapSpec:
+    return GapSpec(env="wall", planner=planner, weight=weight, seeds=(100,), episodes=1, k=1,
+                   steps=30, objective="official_l2", cem=CEMConfig(**CEM))  # fmt: skip
+
+
+def test_raw_cem_repeats_the_masking_episode_and_every_iteration_is_recorded(
+    probes: dict,
+) -> None:
+    model, env = tiny_model(), WallEnv()
+    done, costs = run_gap(model, env, _spec("raw", 0.0), probes, root_seed=0)
+    [(seed, i, k, anchor, result)] = done
+    assert (seed, i, k) == (100, 0, 1)
+    assert anchor.start.tolist() == episode_anchor(env, 0, 100, 0, 30).start.tolist()
+    masking = run_episode(model, env, anchor, 1, CEMConfig(**CEM), 30, "official_l2", 100, 0)
+    assert result.states.tobytes() == masking.states.tobytes()
+    assert len(costs[0].spearman) == len(costs[0].agree) == 6 * CEM["iterations"]
+    [(*_, probed)], _ = run_gap(model, env, _spec("probe", 1.0), probes, root_seed=0)
+    assert probed.states.tobytes() != masking.states.tobytes()  # the probe steers the episode
+
+
+def _config(counts: dict) -> dict:
+    return {"scale": "smoke", "gap": {"k": 1, "planners": {"raw": 0.0, "mix25": 0.25}},
+            "scales": {"smoke": {"gap": {"episodes": counts}}}}  # fmt: skip
+
+
+def test_gap_params_pair_every_planner_with_raw_cem() -> None:
+    study = {"env": "pointmaze", "seeds": [100], "steps": 30, "objective": "official_l2",
+             "planner": CEM}  # fmt: skip
+    params = gap_params(_config({"raw": 2, "mix25": 1}), study, "mix25")
+    assert GapSpec.from_params(params) == GapSpec(
+        env="pointmaze", planner="mix25", weight=0.25, seeds=(100,), episodes=1, k=1, steps=30,
+        objective="official_l2", cem=CEMConfig(**CEM))  # fmt: skip
+    with pytest.raises(ConfigError, match=r"scales.smoke.gap.episodes.*'raw' must run at least"):
+        gap_params(_config({"raw": 1, "mix25": 2}), study, "raw")
+    with pytest.raises(ConfigError, match=r"scales.smoke.gap.episodes.*expected an entry"):
+        gap_params(_config({"raw": 1}), study, "raw")
