@@ -16,6 +16,7 @@ def _frame(weight: float, success: list[bool], rho: list[list[float]], agree: li
     n = len(success)
     return pd.DataFrame({"seed": [100] * n, "episode": range(n), "weight": weight,
                          "success": success, "final_cost": [0.5] * n, "spearman": rho,
+                         "planner_queries": [16 * len(r) for r in rho],
                          "argmin_agree": agree})  # fmt: skip
 
 
@@ -37,6 +38,7 @@ def test_each_planner_is_paired_with_raw_cem_on_its_own_episodes() -> None:
     assert second["iterations"] == 6 and second["spearman_undefined"] == 1
     assert second["spearman_mean"] == pytest.approx((-0.2 + 0.0 + 0.1 + 0.4 + 0.5) / 5)
     assert second["argmin_agreement_pct"] == pytest.approx(100 / 6)
+    assert second["argmin_chance_pct"] == pytest.approx(100 / 16)  # 16 samples a set
 
 
 def test_a_planner_episode_without_a_raw_partner_is_refused() -> None:

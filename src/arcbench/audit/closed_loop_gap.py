@@ -7,7 +7,8 @@ on the shared (seed, episode) pairs, the exact McNemar test on the discordant on
 agreement pools every CEM iteration of a planner's episodes: the mean Spearman correlation of
 the probe's and the world model's costs over the sampled set (iterations whose set has constant
 costs have no correlation; they are counted, not averaged), and the share of iterations in
-which both pick the same sample.
+which both pick the same sample, beside the chance rate of two unrelated orderings (one in the
+set's size).
 """
 
 from __future__ import annotations
@@ -39,6 +40,8 @@ def _agreement(frame: pd.DataFrame) -> dict[str, Any]:
         "spearman_mean": float(defined.mean()) if len(defined) else float("nan"),
         "spearman_undefined": int(len(rho) - len(defined)),
         "argmin_agreement_pct": 100 * float(agree.mean()),
+        # what two independent orderings would agree on: one sample in `samples`
+        "argmin_chance_pct": 100 * len(rho) / float(frame["planner_queries"].sum()),
     }
 
 

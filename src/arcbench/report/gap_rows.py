@@ -36,7 +36,7 @@ def _cells(row: dict[str, Any]) -> dict[str, str]:
         ),
         "p": f"{row['mcnemar_p']:.3g}" if paired else "",
         "rho": f"{row['spearman_mean']:.3f}",
-        "agree": f"{row['argmin_agreement_pct']:.1f}\\%",
+        "agree": f"{row['argmin_agreement_pct']:.1f}\\% ({row['argmin_chance_pct']:.1f}\\%)",
     }
 
 
@@ -50,7 +50,7 @@ CLOSED_LOOP_GAP = TexSpec(
         ("discordant", "Discordant (planner / raw)"),
         ("p", "McNemar $p$"),
         ("rho", "Online Spearman"),
-        ("agree", "Argmin agreement"),
+        ("agree", "Argmin agreement (chance)"),
     ],
     "The fixed-candidate-to-closed-loop gap: the action-only probe in the CEM loop (pure, and "
     "mixed into the raw objective after per-set standardisation) against raw CEM on the same "
