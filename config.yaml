@@ -134,6 +134,8 @@ envs:
     metaworld: 0.005
     umaze: 1
     fourrooms: 1
+    umaze_straddle: 1
+    fourrooms_straddle: 1
   families:
     pointmaze: {expert: 2, straight_to_goal: 3, random_iid: 4, random_constant: 2, zero_action: 1}
     wall: {expert: 2, straight_to_goal: 3, random_iid: 4, random_constant: 2, zero_action: 1}
@@ -141,6 +143,14 @@ envs:
     metaworld: {expert: 4, noisy_heuristic: 8, random_iid: 8, sinusoidal_xyz: 6, random_constant: 4, zero_action: 2}
     umaze: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
     fourrooms: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
+    umaze_straddle: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
+    fourrooms_straddle: {bfs_prefix: 2, straight_line: 3, random_walk: 5, stay: 1, random_constant: 1}
+# The topology stress's wall-straddling protocol (envs umaze_straddle, fourrooms_straddle; the
+# uniform protocol is umaze, fourrooms): start and goal whose straight segment crosses a wall,
+# breadth-first distance >= detour_factor x Euclidean and > horizon (no candidate reaches the
+# goal), and every shortest path `horizon` moves on no closer to the goal than the start (going
+# around is Euclidean-worse): the choice is between going around and pushing toward the wall.
+topology: {detour_factor: 1.5, horizon: 8}
 # The closed loop (Table 6, Figure 5): the CEM planner on the frozen world model in the real
 # simulators, every replan interval k on paired episodes. Episodes are 30 env steps (6 chunks),
 # as the official PointMaze, Push-T and Wall configs; success is the official criterion.
@@ -177,6 +187,8 @@ scales:
       metaworld: {test: {seeds: [0], anchors: 3}}
       umaze: {test: {seeds: [0], anchors: 8}}
       fourrooms: {test: {seeds: [0, 1], anchors: 4}}
+      umaze_straddle: {test: {seeds: [0], anchors: 8}}
+      fourrooms_straddle: {test: {seeds: [0, 1], anchors: 4}}
     datasets: # trajectories x env steps per env (images every frameskip-th step)
       pointmaze: {trajectories: 8, length: 30}
       wall: {trajectories: 8, length: 30}
@@ -194,6 +206,8 @@ scales:
       metaworld: {test: {seeds: [0, 1], anchors: 100}}
       umaze: {test: {seeds: [0], anchors: 128}}
       fourrooms: {test: {seeds: [0, 1], anchors: 64}}
+      umaze_straddle: {test: {seeds: [0], anchors: 128}}
+      fourrooms_straddle: {test: {seeds: [0, 1], anchors: 64}}
     datasets:
       pointmaze: {trajectories: 400, length: 50}
       wall: {trajectories: 400, length: 50}
@@ -211,6 +225,8 @@ scales:
       metaworld: {test: {seeds: [0, 1, 2, 3, 4], anchors: 150}}
       umaze: {test: {seeds: [0], anchors: 256}}
       fourrooms: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
+      umaze_straddle: {test: {seeds: [0], anchors: 256}}
+      fourrooms_straddle: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
     datasets:
       pointmaze: {trajectories: 2000, length: 100}
       wall: {trajectories: 1920, length: 50}

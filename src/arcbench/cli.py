@@ -106,7 +106,7 @@ def cmd_lock_issue(args: argparse.Namespace) -> int:
     if args.scale:
         config["scale"] = args.scale
     spec = spec_from_config(config, args.env, locks.LOCKED_SPLIT)
-    anchors, candidates = make_pool(spec, config["seed"], env_settings(config))
+    anchors, candidates = make_pool(spec, config["seed"], env_settings(config, args.env))
     path = locks.issue(
         args.locks or config["locks"], config["scale"], args.env, anchors, candidates, args.reason
     )
@@ -161,7 +161,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     prefix = "" if args.study == "masking" else f"{args.study}_"
     episodes = tables.read("episodes", layout.path(f"{prefix}episodes", args.results, **where))
     trajectories = dict(np.load(layout.path(f"{prefix}trajectories", args.results, **where)))
-    env = make_env(args.env, env_settings(load_yaml(args.config)))
+    env = make_env(args.env, env_settings(load_yaml(args.config), args.env))
     bad = replay_stored(env, episodes, trajectories)
     env.close()
     for line in bad:

@@ -1,10 +1,20 @@
-"""Position-level grids: BFS costs on a hand-made layout, blocked moves, FourRooms from minigrid."""
+"""Position-level grids: BFS costs on a hand-made layout, blocked moves, FourRooms from minigrid,
+and the wall-straddling anchor protocol against an independent breadth-first search."""
 
 from __future__ import annotations
 
-import numpy as np
+import io
+from collections import deque
 
-from arcbench.envs.grids import GridEnv, refine
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from arcbench.envs.grids import GridEnv, make, refine
+from arcbench.envs.registry import env_factory
+from arcbench.formats import tables
+from arcbench.pools.candidates import env_settings, make_pool, spec_from_config
+from arcbench.pools.execution import execute_pool
 from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
 
 # A hand-made layout: a wall with one gap at the bottom.
@@ -60,3 +70,70 @@ def test_anchors_are_reachable_and_in_different_cells() -> None:
         anchor = env.sample_anchor(rng, "test")
         assert env.true_cost(anchor.start[None], anchor.goal[None])[0] < UNREACHABLE
         assert not env.success(anchor.start[None], anchor.goal[None])[0]
+
+
+# -- the wall-straddling protocol, checked against an independent breadth-first search ---------
+SETTINGS = {"grid_k": 4, "topology": {"detour_factor": 1.5, "horizon": 8}}
+
+
+def _bfs(free: np.ndarray, source: tuple[int, int]) -> dict[tuple[int, int], int]:
+    """Plain queue BFS over 4-connected free cells: {cell: moves from `source`}."""
+    seen, queue = {source: 0}, deque([source])
+    while queue:
+        r, c = queue.popleft()
+        for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            cell = (r + dr, c + dc)
+            inside = 0 <= cell[0] < free.shape[0] and 0 <= cell[1] < free.shape[1]
+            if inside and free[cell] and cell not in seen:
+                seen[cell] = seen[(r, c)] + 1
+                queue.append(cell)
+    return seen
+
+
+def _crosses(free: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
+    """Sampled at 1/100 of the segment between the cell centres."""
+    points = a + 0.5 + np.linspace(0, 1, 101)[:, None] * (b - a)
+    return any(not free[int(r), int(c)] for r, c in np.floor(points))
+
+
+@pytest.mark.parametrize(("name", "seed"), [("umaze_straddle", 0), ("fourrooms_straddle", 1)])
+def test_the_straddling_sampler_only_emits_wall_straddling_pairs(name: str, seed: int) -> None:
+    env = make({**SETTINGS, "env": name}, seed)
+    rng = np.random.default_rng(7)
+    for _ in range(25):
+        anchor = env.sample_anchor(rng, "test")
+        start, goal = anchor.start.astype(int), anchor.goal.astype(int)
+        from_start, from_goal = _bfs(env.free, tuple(start)), _bfs(env.free, tuple(goal))
+        geodesic = from_goal[tuple(start)]
+        euclid = float(np.linalg.norm(goal - start))
+        assert _crosses(env.free, start, goal)
+        assert geodesic >= 1.5 * euclid and geodesic > 8
+        # every cell 8 moves along a shortest path is no closer to the goal than the start
+        along = [c for c, d in from_start.items() if d == 8 and from_goal[c] == geodesic - 8]
+        assert along and min(np.linalg.norm(np.subtract(along, goal), axis=1)) >= euclid
+
+
+def test_uniform_anchors_are_not_restricted_to_straddling_pairs() -> None:
+    env = make({**SETTINGS, "env": "umaze"}, 0)
+    rng = np.random.default_rng(7)
+    pairs = [env.sample_anchor(rng, "test") for _ in range(40)]
+    assert not all(_crosses(env.free, a.start.astype(int), a.goal.astype(int)) for a in pairs)
+
+
+def test_every_straddling_candidates_cost_is_the_bfs_distance_of_its_terminal() -> None:
+    config = {"scale": "t", "envs": {"grid_k": 4, "families": {"umaze_straddle": {"bfs_prefix": 2,
+              "straight_line": 3, "random_walk": 5, "stay": 1, "random_constant": 1}}},
+              "topology": SETTINGS["topology"],
+              "scales": {"t": {"pools": {"umaze_straddle": {"test": {"seeds": [0], "anchors": 6}}}}}}  # fmt: skip
+    spec = spec_from_config(config, "umaze_straddle", "test")
+    assert spec.horizon == 8
+    settings = env_settings(config, "umaze_straddle")
+    anchors, candidates = (pq.read_table(io.BytesIO(b)) for b in make_pool(spec, 0, settings))
+    costs = pq.read_table(io.BytesIO(execute_pool(env_factory("umaze_straddle", settings),
+                                                  anchors, candidates, tau=1)))  # fmt: skip
+    env = make({**SETTINGS, "env": "umaze_straddle"}, 0)
+    goals = tables.list_column(anchors, "goal")[tables.anchor_rows(anchors, candidates)]
+    terminals = tables.list_column(costs, "terminal").astype(int)
+    expected = [_bfs(env.free, tuple(g.astype(int)))[tuple(t)] for g, t in zip(goals, terminals, strict=True)]  # fmt: skip
+    assert costs.column("true_cost").to_pylist() == expected
+    assert min(expected) > 0  # the horizon is shorter than every geodesic: no candidate arrives

@@ -50,13 +50,14 @@ def test_official_audits_plots_the_table_numbers() -> None:
     assert "predictor ab12" in fig._supxlabel.get_text()  # the model source is named
 
 
-def test_topology_stress_groups_regret_by_scorer() -> None:
+def test_topology_stress_groups_regret_by_scorer_and_shows_both_protocols() -> None:
     rows = []
     for scorer, offset in (("terminal_euclidean", 0.0), ("terminal_manhattan", 1.0)):
-        for env, regret in (("umaze", 1.4), ("fourrooms", 3.1)):
+        for env, protocol, regret in (("umaze", "wall_straddling", 1.4), ("umaze", "uniform", 3.1)):
             rows.append(
                 {
                     "env": env,
+                    "protocol": protocol,
                     "scorer": scorer,
                     "mean_top1_regret": regret + offset,
                     "regret_ci_low": regret + offset - 0.1,
@@ -71,6 +72,8 @@ def test_topology_stress_groups_regret_by_scorer() -> None:
     euclid, manhattan = _bars(right)
     assert [b.get_height() for b in euclid] == pytest.approx([1.4, 3.1])
     assert [b.get_height() for b in manhattan] == pytest.approx([2.4, 4.1])
+    labels = [t.get_text() for t in right.get_xticklabels()]
+    assert labels == ["U-Maze\nwall-straddling", "U-Maze\nuniform"]
     with pytest.raises(ArcbenchError, match="no terminal_euclidean rows"):
         figures.topology_stress(pd.DataFrame(rows[2:]))
 

@@ -136,7 +136,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "train_predictor_epochs": 2 * len(training["undertraining_epochs"]),
     }
     probe_envs = len(config["probe"]["envs"])
-    topology = 2  # U-Maze, FourRooms: one diagnostic score job each
+    topology = 4  # U-Maze, FourRooms, each under both anchor protocols: one diagnostic job each
     score_jobs = len(scored) + variants
     closed_envs = len(config["closed_loop"]["envs"])  # one episodes job and audit per env
     cadence_envs = 2  # Push-T, MetaWorld: one episodes job per backbone, one audit per env

@@ -12,7 +12,7 @@ REPO = Path(workflow.basedir)
 try:
     import arcbench
     from arcbench import layout
-    from arcbench.envs.registry import ENV_MODULES
+    from arcbench.envs.registry import ENV_MODULES, topology_protocol
     from arcbench.infra.config import validate as validate_config
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint
@@ -91,7 +91,8 @@ BACKBONES = {
 PROBE_SCORERS = ("probe", "hard_baseline", "context_alignment")
 # The topology-stress diagnostics (they read executed terminals by design).
 DIAGNOSTIC_SCORERS = ["terminal_euclidean", "terminal_manhattan"]
-TOPOLOGY_ENVS = ["umaze", "fourrooms"]
+# the topology stress: each layout under the uniform and the wall-straddling anchor protocol
+TOPOLOGY_ENVS = ["umaze", "fourrooms", "umaze_straddle", "fourrooms_straddle"]
 # The paper's numbers, transcribed once (a committed file of the checkout).
 PAPER_NUMBERS = str(REPO / "workflow" / "data" / "paper_numbers.csv")
 
@@ -114,7 +115,7 @@ def env_fingerprint(script):
 
 def env_settings(wildcards):
     """Simulator settings that change datasets, pools or costs."""
-    return pool_env_settings(config)
+    return pool_env_settings(config, getattr(wildcards, "env", None))
 
 
 def audit_settings(wildcards):

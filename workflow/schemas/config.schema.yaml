@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop, cadence, gap]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop, cadence, gap, topology]
 properties:
   scale:
     description: which counts to use
@@ -269,6 +269,14 @@ properties:
     properties:
       ks: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2, uniqueItems: true}
       floor: {type: number, minimum: 0, maximum: 1}
+  topology:
+    description: the wall-straddling topology-stress protocol (envs umaze_straddle, fourrooms_straddle)
+    type: object
+    additionalProperties: false
+    required: [detour_factor, horizon]
+    properties:
+      detour_factor: {description: breadth-first / Euclidean distance of start and goal at least this, type: number, minimum: 1}
+      horizon: {description: moves per candidate (every anchor's geodesic exceeds it), type: integer, minimum: 1}
   gap:
     description: the fixed-candidate-to-closed-loop gap (section 5.2); counts per scale in scales.<scale>.gap
     type: object
@@ -355,4 +363,4 @@ $defs:
       num_heads: {type: integer, minimum: 1}
       mlp_ratio: {type: number, exclusiveMinimum: 0}
   env:
-    enum: [pointmaze, wall, pusht, metaworld, umaze, fourrooms]
+    enum: [pointmaze, wall, pusht, metaworld, umaze, fourrooms, umaze_straddle, fourrooms_straddle]

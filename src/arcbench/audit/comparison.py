@@ -2,8 +2,9 @@
 
 The paper's cells are transcribed once into `workflow/data/paper_numbers.csv` (table, where in
 the paper, env, row key, metric, value, which model the paper used). Each is matched to our
-table of the same name by env and, where the paper has several rows per env, by the row key
-(the `backbone` column of ours, or `scorer`, `method`). Nothing is matched by position.
+table of the same name by env and, where the paper has several rows per env, by the row key:
+the `key` column of ours where it has one (several columns in one, e.g. protocol and scorer),
+else `backbone`, `scorer` or `method`. Nothing is matched by position.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import pandas as pd
 from arcbench.infra.errors import ArcbenchError
 
 PAPER_COLUMNS = ("table", "paper_source", "env", "row", "metric", "paper_value", "paper_model")
-ROW_KEYS = ("backbone", "scorer", "method", "split", "key")
+ROW_KEYS = ("key", "backbone", "scorer", "method", "split")  # `key` where a table has one
 
 
 def read_paper(path: str) -> pd.DataFrame:

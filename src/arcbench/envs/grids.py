@@ -4,21 +4,51 @@ Each coarse cell is split into k x k sub-cells; the agent moves one sub-cell per
 four directions (or stays); a move into a wall or off the grid leaves it in place. The true cost
 is the breadth-first number of moves from the terminal sub-cell to the goal sub-cell, so it
 follows the maze's topology where Euclidean or Manhattan distance cuts through walls.
+
+Two anchor protocols, each its own env name (so each has its own pools, costs and locks):
+- `uniform` (`umaze`, `fourrooms`): start and goal uniform over free sub-cells in different
+  coarse cells. Most such pairs see each other, so terminal distance is often a fair proxy;
+- `wall_straddling` (`umaze_straddle`, `fourrooms_straddle`): the straight segment between
+  start and goal crosses a wall, the breadth-first distance exceeds the Euclidean one by at
+  least `detour_factor`, and exceeds the candidate horizon, so that no candidate reaches the
+  goal and the choice is between going around (breadth-first better) and pushing toward the
+  wall (Euclidean better). Terminal distance is then unfaithful by construction, not by luck.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 import numpy as np
 
 from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env
 from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
+from arcbench.envs.registry import WALL_STRADDLING, topology_protocol
 
 MOVES = np.array(
     [[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=float
 )  # stay, up, down, left, right
+
+
+@dataclass(frozen=True)
+class Straddling:
+    """The wall-straddling protocol: breadth-first / Euclidean distance >= `detour_factor`, and
+    breadth-first distance > `horizon` (the protocol's candidate horizon)."""
+
+    detour_factor: float
+    horizon: int
+
+
+def segment_crosses_wall(free: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
+    """Does the straight segment between the centres of sub-cells `a` and `b` pass through a
+    wall sub-cell? Every sub-cell the segment touches is visited (sampled at 1/8 of a cell,
+    finer than any cell it can skip), so a wall it only grazes counts too."""
+    steps = max(1, int(np.ceil(8 * np.abs(b - a).max())))
+    points = a + 0.5 + np.linspace(0.0, 1.0, steps + 1)[:, None] * (b - a)
+    cells = np.floor(points).astype(int)
+    return not bool(free[cells[:, 0], cells[:, 1]].all())
 
 
 def refine(walls: np.ndarray, k: int) -> np.ndarray:
@@ -33,11 +63,14 @@ class GridEnv(Env):
     action_dim = 2
     proprio_dim = 2
 
-    def __init__(self, name: str, walls: np.ndarray, k: int) -> None:
+    def __init__(
+        self, name: str, walls: np.ndarray, k: int, straddling: Straddling | None = None
+    ) -> None:
         self.name = name
         self.k = k
         self.coarse = walls
         self.free = ~refine(walls, k)
+        self.straddling = straddling
         self._dist_cache: dict[tuple[int, int], np.ndarray] = {}
 
     def free_cells(self) -> np.ndarray:
@@ -45,14 +78,42 @@ class GridEnv(Env):
         return np.argwhere(self.free)
 
     def sample_anchor(self, rng: np.random.Generator, split: str) -> Anchor:
-        """Start and goal uniform over free sub-cells, in different coarse cells, goal reachable."""
+        """Start and goal uniform over free sub-cells, in different coarse cells, goal
+        reachable - and, under the wall-straddling protocol, straddling a wall (rejection
+        sampling from the anchor's own stream)."""
         cells = self.free_cells()
         while True:
             start, goal = cells[rng.choice(len(cells), size=2, replace=False)]
             if tuple(start // self.k) == tuple(goal // self.k):
                 continue
-            if self.distances(goal)[tuple(start)] != UNREACHABLE:
+            geodesic = self.distances(goal)[tuple(start)]
+            if geodesic != UNREACHABLE and self.admits(start, goal, int(geodesic)):
                 return Anchor(start=start.astype(float), goal=goal.astype(float))
+
+    def admits(self, start: np.ndarray, goal: np.ndarray, geodesic: int) -> bool:
+        """Whether the protocol takes a reachable start/goal pair (uniform: every one)."""
+        rule = self.straddling
+        if rule is None:
+            return True
+        euclidean = float(np.linalg.norm(goal - start))
+        return (
+            geodesic > rule.horizon
+            and geodesic >= rule.detour_factor * euclidean
+            and segment_crosses_wall(self.free, start, goal)
+            and self.detour_leads_away(start, goal, geodesic, rule.horizon)
+        )
+
+    def detour_leads_away(
+        self, start: np.ndarray, goal: np.ndarray, geodesic: int, horizon: int
+    ) -> bool:
+        """Whether every shortest path, after `horizon` moves, is no closer to the goal in
+        straight-line terms than the start: going around is Euclidean-worse for the whole
+        horizon, so the choice is between going around and pushing toward the wall. The
+        cells `horizon` moves along some shortest path are those at breadth-first distance
+        `horizon` from the start and `geodesic - horizon` from the goal."""
+        on_path = (self.distances(start) == horizon) & (self.distances(goal) == geodesic - horizon)
+        cells = np.argwhere(on_path)
+        return bool(np.linalg.norm(cells - goal, axis=1).min() >= np.linalg.norm(start - goal))
 
     def distances(self, goal: Iterable[float]) -> np.ndarray:
         key = tuple(int(v) for v in goal)
@@ -170,7 +231,13 @@ FAMILIES = {
 
 
 def make(settings: dict, pool_seed: int) -> GridEnv:
-    """U-Maze is fixed; a FourRooms pool seed is also its door seed."""
+    """U-Maze is fixed; a FourRooms pool seed is also its door seed (under either protocol,
+    so the two protocols' pools share their layouts)."""
     name = settings["env"]
-    walls = parse_layout(U_MAZE) if name == "umaze" else four_rooms(pool_seed)
-    return GridEnv(name, walls, int(settings["grid_k"]))
+    layout, protocol = topology_protocol(name)
+    walls = parse_layout(U_MAZE) if layout == "umaze" else four_rooms(pool_seed)
+    rule = None
+    if protocol == WALL_STRADDLING:
+        topology = settings["topology"]
+        rule = Straddling(float(topology["detour_factor"]), int(topology["horizon"]))
+    return GridEnv(name, walls, int(settings["grid_k"]), rule)

@@ -22,7 +22,23 @@ ENV_MODULES = {
     "metaworld": "arcbench.envs.metaworld",
     "umaze": "arcbench.envs.grids",
     "fourrooms": "arcbench.envs.grids",
+    "umaze_straddle": "arcbench.envs.grids",  # the wall-straddling topology-stress protocol
+    "fourrooms_straddle": "arcbench.envs.grids",
 }
+
+
+# The topology stress: each grid layout under two anchor protocols, the wall-straddling one an
+# env of its own (arcbench.envs.grids says why)
+STRADDLE_SUFFIX = "_straddle"
+UNIFORM, WALL_STRADDLING = "uniform", "wall_straddling"
+STRADDLING_ENVS = ("umaze_straddle", "fourrooms_straddle")
+
+
+def topology_protocol(name: str) -> tuple[str, str]:
+    """`umaze_straddle` -> ("umaze", "wall_straddling"); `umaze` -> ("umaze", "uniform")."""
+    if name in STRADDLING_ENVS:
+        return name.removesuffix(STRADDLE_SUFFIX), WALL_STRADDLING
+    return name, UNIFORM
 
 
 def env_module(name: str) -> ModuleType:

@@ -20,6 +20,7 @@ import numpy as np
 from arcbench import runtime
 from arcbench.envs.base import Anchor, Env
 from arcbench.envs.families import Builder
+from arcbench.envs.registry import STRADDLING_ENVS
 from arcbench.infra.errors import ConfigError
 
 
@@ -184,24 +185,35 @@ def spec_from_config(config: dict, env: str, split: str) -> PoolSpec:
                 f"config key scales.{config['scale']}.pools.{env}: splits '{split}' and '{other}' share pool seeds {shared}; "
                 "expected disjoint seeds"
             )
-    horizon = (
-        config["envs"]["grid_horizon"]
-        if env in ("umaze", "fourrooms")
-        else config["envs"]["horizon"]
-    )
+    horizon = pool_horizon(config, env)
     return PoolSpec(
         env=env,
         split=split,
         seeds=tuple(entry["seeds"]),
         anchors_per_seed=int(entry["anchors"]),
         families=tuple(config["envs"]["families"][env].items()),
-        horizon=int(horizon),
+        horizon=horizon,
     )
 
 
-def env_settings(config: dict) -> dict:
-    """The simulator settings that change pools or costs (so they are params of those rules)."""
-    return {"grid_k": config["envs"]["grid_k"]}
+GRID_ENVS = ("umaze", "fourrooms")
+
+
+def pool_horizon(config: dict, env: str) -> int:
+    """Steps per candidate: the wall-straddling protocol's own horizon (shorter than every
+    anchor's geodesic), the grids', or the continuous envs'."""
+    if env in STRADDLING_ENVS:
+        return int(config["topology"]["horizon"])
+    return int(config["envs"]["grid_horizon" if env in GRID_ENVS else "horizon"])
+
+
+def env_settings(config: dict, env: str | None = None) -> dict:
+    """The simulator settings that change pools or costs (so they are params of those rules);
+    the wall-straddling envs also take the protocol's (no other env's params change with it)."""
+    settings = {"grid_k": config["envs"]["grid_k"]}
+    if env in STRADDLING_ENVS:
+        settings["topology"] = dict(config["topology"])
+    return settings
 
 
 def make_pool(

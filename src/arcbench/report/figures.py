@@ -68,8 +68,9 @@ def _rates(ax: Axes, frame: pd.DataFrame) -> None:
         ax.bar(x + offset * width, 100 * frame[column].to_numpy(float), width, label=label)
     ax.set_xticks(x, [_label(e, ENV_NAMES) for e in frame["env"]])
     ax.set_ylabel("% of anchors")
-    ax.set_ylim(0, 105)
-    ax.legend(frameon=False)
+    ax.set_ylim(0, 122)  # headroom for the legend above the bars
+    ax.set_yticks(range(0, 101, 20))
+    ax.legend(frameon=False, loc="upper center", ncols=2)
 
 
 def _regret_bars(ax: Axes, frame: pd.DataFrame, groups: str | None) -> None:
@@ -117,9 +118,16 @@ def official_audits(frame: pd.DataFrame) -> Figure:
 
 def topology_stress(frame: pd.DataFrame) -> Figure:
     """The topology-stress figure: rates of terminal-Euclidean scoring (left), regret of every
-    terminal-distance scorer with CIs (right)."""
-    fig = Figure(figsize=(9, 3.4), layout="constrained")
+    terminal-distance scorer with CIs (right), per layout under both anchor protocols."""
+    fig = Figure(figsize=(11, 3.8), layout="constrained")
     left, right = fig.subplots(1, 2)
+    # one bar group per layout x anchor protocol: the contrast of the protocols is the point
+    frame = frame.assign(
+        env=[
+            f"{_label(e, ENV_NAMES)}\n{p.replace('_', '-')}"
+            for e, p in zip(frame["env"], frame["protocol"], strict=True)
+        ]
+    )
     euclid = frame[frame["scorer"] == "terminal_euclidean"]
     if euclid.empty:
         raise ArcbenchError("topology-stress table has no terminal_euclidean rows to plot")
@@ -249,7 +257,7 @@ def render(fig: Figure) -> tuple[bytes, bytes]:
 # figure name (= the table it draws) -> (drawing function, columns it needs)
 FIGURES = {
     "official_audits": (official_audits, ("env", "model", *WRONG_HIT, *REGRET)),
-    "topology_stress": (topology_stress, ("env", "scorer", *WRONG_HIT, *REGRET)),
+    "topology_stress": (topology_stress, ("env", "protocol", "scorer", *WRONG_HIT, *REGRET)),
     "cem_budget": (cem_budget, ("env", "budget", "scorer", "mean_regret", "ci_low", "ci_high")),
     "replan_k": (replan_k, ("env", "group", "k", "rate", "wilson_low", "wilson_high")),
     "vjepa_replan_k": (

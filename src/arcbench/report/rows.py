@@ -77,18 +77,31 @@ MAZE_MIRAGE = TexSpec(
 
 
 def topology_stress(entries: list[Entry], settings: dict[str, Any]) -> Rows:
-    """Table 5: terminal-distance scorers against the breadth-first true cost."""
+    """Table 5: terminal-distance scorers against the breadth-first true cost, per layout and
+    anchor protocol (`env` is the layout; the wall-straddling pools are their own envs, named
+    layout + `_straddle`). `key` (protocol and scorer) is what the paper comparison matches."""
     rows = []
     for entry in entries:
         scores, row = summarise_entry(entry, settings)
         klass = scores.schema.metadata[b"scorer_class"].decode()
-        rows.append({"env": entry["env"], "scorer": entry["scorer"], "scorer_class": klass, **row})
+        protocol, scorer = entry["protocol"], entry["scorer"]
+        rows.append(
+            {
+                "env": entry["env"].removesuffix("_straddle"),
+                "protocol": protocol,
+                "scorer": scorer,
+                "key": f"{protocol} {scorer}",
+                "scorer_class": klass,
+                **row,
+            }
+        )
     return rows
 
 
 TOPOLOGY_STRESS = TexSpec(
     [
         ("env", "Environment"),
+        ("protocol", "Anchors drawn"),
         ("scorer", "Scorer"),
         ("anchors", "Anchors"),
         ("regret", REGRET_HEADER),
@@ -97,7 +110,9 @@ TOPOLOGY_STRESS = TexSpec(
         ("spearman", "Spearman"),
     ],
     "Topology-stress diagnosis (diagnostic scorers read executed terminals by design; "
-    "no training, no selection).",
+    "no training, no selection). Uniform anchors: start and goal anywhere; wall-straddling: "
+    "the straight segment crosses a wall, the way around is longer and leads away from the "
+    "goal for the whole candidate horizon, which is shorter than the geodesic.",
     regret_cells,
 )
 

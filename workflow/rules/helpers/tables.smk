@@ -85,6 +85,7 @@ def topology_entries(wildcards):
         {
             "env": env,
             "scorer": scorer,
+            "protocol": topology_protocol(env)[1],  # the layout is the env without it
             "scores": path(
                 "scores", env=env, split="test", model="diagnostic", scorer=scorer
             ),
