@@ -11,11 +11,11 @@ import pyarrow.parquet as pq
 import pytest
 
 from arcbench.envs.grids import GridEnv, make, refine
+from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
 from arcbench.envs.registry import env_factory
 from arcbench.formats import tables
 from arcbench.pools.candidates import env_settings, make_pool, spec_from_config
 from arcbench.pools.execution import execute_pool
-from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
 
 # A hand-made layout: a wall with one gap at the bottom.
 #   . # .
