@@ -270,8 +270,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **model_tables,
             **probe_chain,
             **first_plan,  # it executes its candidates through the same code
+            **gap,  # the gap's probe data read the re-executed train costs
             **one("topology_stress", "figure_examples"),
-            "leakage_audit": probe_envs + topology + closed_envs,
+            "leakage_audit": probe_envs + topology + closed_envs + gap_envs,
         },
         "src/arcbench/envs/grids.py": {  # U-Maze, FourRooms
             "candidate_pool": topology,
