@@ -14,7 +14,16 @@ import numpy as np
 import pytest
 import torch
 
-from arcbench.models.vjepa import VARIANTS, VJepaEncoder, encode_frames, frame_tokens, preprocess
+from arcbench.models.checkpoint import CheckpointError
+from arcbench.models.vjepa import (
+    VARIANTS,
+    VJepaConfig,
+    VJepaEncoder,
+    encode_frames,
+    frame_tokens,
+    load_released,
+    preprocess,
+)
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "parity"
 ATOL = 5e-5
@@ -108,3 +117,57 @@ def test_positions_at_another_resolution_build_and_clip_length(built: tuple) -> 
     if "frames_video_u8" in data:
         clip = _frames(data["frames_video_u8"], None).reshape(1, 4, 3, 256, 256).transpose(1, 2)
         _check(model(clip).reshape(1, 2, 256, -1)[:, :, ::8], data["tokens_video"])
+
+
+# -- loading the released layouts (reduced depth: the layout, not the size, is under test) -----
+def _small(name: str, **changes: object) -> VJepaConfig:
+    return VJepaConfig(**{**VARIANTS[name].as_dict(), "depth": 2, **changes})
+
+
+def _release(tmp_path: Path, model: VJepaEncoder, extra: dict | None = None) -> Path:
+    state = {f"module.backbone.{k}": v for k, v in model.state_dict().items()}
+    path = tmp_path / "encoder.pth.tar"
+    torch.save({"encoder": {**state, **(extra or {})}, "epoch": 300, "opt": {}}, path)
+    return path
+
+
+@pytest.mark.parametrize("name", ["vjepa1_vitl16", "vjepa2_vitg16"])
+def test_a_released_layout_loads_exactly(tmp_path: Path, name: str) -> None:
+    model = VJepaEncoder(_small(name))
+    recipe(model, 1)
+    loaded = load_released(_release(tmp_path, model), _small(name))
+    for key, value in model.state_dict().items():
+        assert torch.equal(loaded.state_dict()[key], value), key
+
+
+def test_v2_releases_may_carry_a_pos_embed_that_rope_does_not_use(tmp_path: Path) -> None:
+    model = VJepaEncoder(_small("vjepa2_vitl16"))
+    extra = {"module.backbone.pos_embed": torch.zeros(1, 2048, 1024)}
+    load_released(_release(tmp_path, model, extra), _small("vjepa2_vitl16"))
+
+
+def test_layout_errors_name_the_file_key_and_shapes(tmp_path: Path) -> None:
+    built_at_256 = VJepaEncoder(_small("vjepa1_vitl16", img_size=256))  # 2048 position rows
+    path = _release(tmp_path, built_at_256)
+    with pytest.raises(CheckpointError, match=r"(?s)encoder\.pth\.tar \['encoder'\].*pos_embed: "
+                       r"expected shape \(1, 1568, 1024\), got \(1, 2048, 1024\)"):  # fmt: skip
+        load_released(path, _small("vjepa1_vitl16"))
+    with pytest.raises(CheckpointError, match=r"missing key blocks\.2\.norm1\.weight"):
+        load_released(path, _small("vjepa1_vitl16", depth=3, img_size=256))
+    torch.save({"target_encoder": {}}, tmp_path / "bare.pt")
+    with pytest.raises(
+        CheckpointError,
+        match=r"bare\.pt: expected a V-JEPA release .*'encoder'\), got \['target_encoder'\]",
+    ):
+        load_released(tmp_path / "bare.pt", _small("vjepa2_vitl16"))
+
+
+@torch.inference_mode()
+def test_patch_tokens_resize_to_the_build_size_as_jepa_wm_does() -> None:
+    """The world model's call on 64-px frames: normalise then resize equals JEPA-WM's resize
+    then normalise (both linear), up to float rounding."""
+    model = VJepaEncoder(_small("vjepa2_vitl16")).eval()
+    recipe(model, 2)
+    u8 = torch.randint(0, 256, (2, 3, 64, 64), generator=torch.Generator().manual_seed(3))
+    ours = model.patch_tokens(preprocess(u8, 64))
+    torch.testing.assert_close(ours, frame_tokens(model, preprocess(u8, 256)), atol=1e-4, rtol=0)

@@ -23,11 +23,13 @@ The output is the patch tokens after the final LayerNorm, [B, N, D], no CLS, no 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import torch
 import torch.nn.functional as F
 from torch import nn
 
+from arcbench.models.checkpoint import CheckpointError, load_file, load_into
 from arcbench.models.dinov2 import IMAGENET_MEAN, IMAGENET_STD, Mlp
 from arcbench.models.predictor_adaln import rope_tables
 
@@ -47,6 +49,7 @@ class VJepaConfig:
     img_size: int = 256
     num_frames: int = 16
     normalize_reps: bool = False
+    input_size: int = 256  # JEPA-WM resizes every frame to its data.img_size first
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -148,6 +151,16 @@ class VJepaEncoder(nn.Module):
         positions = torch.stack([tt, rr, cc], dim=-1).reshape(-1, 3)
         return rope_tables(positions, self.config.embed_dim // self.config.num_heads, dtype)
 
+    def patch_tokens(self, images: torch.Tensor) -> torch.Tensor:
+        """The world models' call (as `DinoVisionTransformer.patch_tokens`): normalised images
+        [B, 3, H, W] -> [B, N, D], resized to the 256-px build size first as JEPA-WM does
+        (bilinear; after the per-channel normalisation, which commutes with it up to float
+        rounding), each frame a tubelet of itself, `normalize_reps` where configured."""
+        size = self.config.input_size
+        if images.shape[-2:] != (size, size):
+            images = F.interpolate(images, size=(size, size), mode="bilinear", align_corners=False)
+        return encode_frames(self, images)
+
     def forward(self, video: torch.Tensor) -> torch.Tensor:
         """Normalised clips [B, 3, T, H, W] -> tokens [B, (T/2)(H/16)(W/16), D]."""
         _, _, frames, height, width = video.shape
@@ -187,3 +200,25 @@ def encode_frames(encoder: VJepaEncoder, images: torch.Tensor) -> torch.Tensor:
     if encoder.config.normalize_reps:
         tokens = F.layer_norm(tokens, tokens.shape[-1:], eps=1e-5)
     return tokens
+
+
+def load_released(path: str | Path, config: VJepaConfig) -> VJepaEncoder:
+    """A released V-JEPA encoder file (V-JEPA 1 `vitl16.pth.tar`, V-JEPA 2 `vitl.pt`,
+    `vitg.pt`): the `encoder` entry, `module.backbone.` / `module.` prefixes stripped, every
+    key and shape checked against `config` (errors name them). V-JEPA 2 files may carry a
+    `pos_embed` that the RoPE model has no place for; JEPA-WM drops it (strict=False), and so
+    do we, by name - nothing else is let through."""
+    ckpt = load_file(path)
+    if not isinstance(ckpt, dict) or "encoder" not in ckpt:
+        found = sorted(ckpt) if isinstance(ckpt, dict) else type(ckpt).__name__
+        raise CheckpointError(
+            f"{path}: expected a V-JEPA release (a dict with key 'encoder'), got {found}"
+        )
+    state = {
+        k.removeprefix("module.").removeprefix("backbone."): v for k, v in ckpt["encoder"].items()
+    }
+    if config.version == 2:
+        state.pop("pos_embed", None)
+    model = VJepaEncoder(config)
+    load_into(model, state, f"{path} ['encoder']")
+    return model.eval()
