@@ -48,6 +48,17 @@ checkpoints:
   dinov2_vits14:
     url: https://dl.fbaipublicfiles.com/dinov2/dinov2_vits14/dinov2_vits14_pretrain.pth
     sha256: null
+  # The V-JEPA encoders of the encoder swap (arcbench.models.vjepa loads their `encoder`
+  # entry); only the encoders are released, and no hash is published for them.
+  vjepa1_vitl16:
+    url: https://dl.fbaipublicfiles.com/jepa/vitl16/vitl16.pth.tar
+    sha256: null
+  vjepa2_vitl16:
+    url: https://dl.fbaipublicfiles.com/vjepa2/vitl.pt
+    sha256: null
+  vjepa2_vitg16:
+    url: https://dl.fbaipublicfiles.com/vjepa2/vitg.pt
+    sha256: null
 
 # Local stand-in world models (models: local), trained in the DAG on the offline datasets.
 local_models:
