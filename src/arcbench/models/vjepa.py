@@ -29,6 +29,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from arcbench.models import dinov2
 from arcbench.models.checkpoint import CheckpointError, load_file, load_into
 from arcbench.models.dinov2 import IMAGENET_MEAN, IMAGENET_STD, Mlp
 from arcbench.models.predictor_adaln import rope_tables
@@ -76,16 +77,11 @@ class PatchEmbed3D(nn.Module):
         return self.proj(x).flatten(2).transpose(1, 2)
 
 
-class Attention(nn.Module):
-    """Multi-head attention, with V-JEPA 2's RoPE on q and k when `tables` are given."""
+class Attention(dinov2.Attention):
+    """DINOv2's attention (same keys: qkv with bias, proj), with V-JEPA 2's RoPE on q and k
+    when `tables` are given (V-JEPA 1 passes None)."""
 
-    def __init__(self, dim: int, heads: int) -> None:
-        super().__init__()
-        self.heads = heads
-        self.qkv = nn.Linear(dim, 3 * dim, bias=True)
-        self.proj = nn.Linear(dim, dim)
-
-    def forward(self, x: torch.Tensor, tables: tuple | None) -> torch.Tensor:
+    def forward(self, x: torch.Tensor, tables: tuple | None = None) -> torch.Tensor:
         b, n, c = x.shape
         q, k, v = self.qkv(x).reshape(b, n, 3, self.heads, c // self.heads).permute(2, 0, 3, 1, 4)
         if tables is not None:
