@@ -24,11 +24,12 @@ from arcbench.models.normalisation import Normalisation
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
 from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
 from arcbench.models.rollout import unroll
+from arcbench.models.vjepa import VJepaConfig, VJepaEncoder, load_released
 
 
 @dataclass
 class WorldModel:
-    encoder: DinoVisionTransformer
+    encoder: DinoVisionTransformer | VJepaEncoder  # the same `patch_tokens` call
     predictor: nn.Module  # AdaLNPredictor or DinoWMPredictor: the same call
     proprio_encoder: ProprioEncoder
     stats: dict[str, list[float]]
@@ -84,6 +85,17 @@ class WorldModel:
         return vis[-1], prop[-1]
 
 
+def _encoder(path: str | Path, arch: dict[str, Any]) -> DinoVisionTransformer | VJepaEncoder:
+    """The frozen encoder of `arch` (`family`: `dinov2`, the default, in DINOv2's own key
+    layout; or `vjepa`, a released V-JEPA encoder file, `arcbench.models.vjepa`)."""
+    dims = {k: v for k, v in arch.items() if k != "family"}
+    if arch.get("family", "dinov2") == "vjepa":
+        return load_released(path, VJepaConfig(**dims))
+    encoder = DinoVisionTransformer(ViTConfig(**dims))
+    load_into(encoder, load_file(path), f"{path} (encoder)")
+    return encoder
+
+
 def load_world_model(
     encoder_path: str | Path,
     predictor_path: str | Path,
@@ -107,8 +119,7 @@ def load_world_model(
             f"{predictor_path}: normalisation statistics incomplete (official.<env>.data_stats: {stats}); "
             "the released DATA_STATS must be configured for official models"
         )
-    encoder = DinoVisionTransformer(ViTConfig(**arch["encoder"]))
-    load_into(encoder, load_file(encoder_path), f"{encoder_path} (encoder)")
+    encoder = _encoder(encoder_path, arch["encoder"])
     dims = {k: v for k, v in arch["predictor"].items() if k != "family"}
     predictor: nn.Module
     if arch["predictor"].get("family", "adaln") == "dino_wm":
