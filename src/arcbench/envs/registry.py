@@ -31,7 +31,7 @@ ENV_MODULES = {
 # env of its own (arcbench.envs.grids says why)
 STRADDLE_SUFFIX = "_straddle"
 UNIFORM, WALL_STRADDLING = "uniform", "wall_straddling"
-STRADDLING_ENVS = ("umaze_straddle", "fourrooms_straddle")
+STRADDLING_ENVS = tuple(name for name in ENV_MODULES if name.endswith(STRADDLE_SUFFIX))
 
 
 def topology_protocol(name: str) -> tuple[str, str]:

@@ -78,8 +78,9 @@ MAZE_MIRAGE = TexSpec(
 
 def topology_stress(entries: list[Entry], settings: dict[str, Any]) -> Rows:
     """Table 5: terminal-distance scorers against the breadth-first true cost, per layout and
-    anchor protocol (`env` is the layout; the wall-straddling pools are their own envs, named
-    layout + `_straddle`). `key` (protocol and scorer) is what the paper comparison matches."""
+    anchor protocol (`env` is the entry's layout: the wall-straddling pools are envs of their
+    own, `arcbench.envs.registry.topology_protocol`). `key` (protocol and scorer) is what the
+    paper comparison matches."""
     rows = []
     for entry in entries:
         scores, row = summarise_entry(entry, settings)
@@ -87,7 +88,7 @@ def topology_stress(entries: list[Entry], settings: dict[str, Any]) -> Rows:
         protocol, scorer = entry["protocol"], entry["scorer"]
         rows.append(
             {
-                "env": entry["env"].removesuffix("_straddle"),
+                "env": entry["layout"],
                 "protocol": protocol,
                 "scorer": scorer,
                 "key": f"{protocol} {scorer}",

@@ -85,7 +85,8 @@ def topology_entries(wildcards):
         {
             "env": env,
             "scorer": scorer,
-            "protocol": topology_protocol(env)[1],  # the layout is the env without it
+            # the pools' env is layout + protocol (arcbench.envs.registry)
+            **dict(zip(("layout", "protocol"), topology_protocol(env))),
             "scores": path(
                 "scores", env=env, split="test", model="diagnostic", scorer=scorer
             ),
