@@ -103,9 +103,10 @@ budget:
   draws: 200
   scorers: [official_l2, probe, hard_baseline, context_alignment]
 # The encoder-swap visual examples (results/figures/vjepa_mirage_examples.*): the backbone whose
-# scores pick the shown candidate, and how many evenly spaced states of each rollout are drawn.
+# scores pick the shown candidate (per model source; official: a name under official.swap), and
+# how many evenly spaced states of each rollout are drawn.
 examples:
-  variant: vjepa
+  backbone: {local: vjepa, official: vjepa2_vitg16}
   frames: 6
   size: 96
 # Official mode (models: official): the released checkpoints and their dims. DATA_STATS are the
@@ -129,6 +130,21 @@ official:
     wall:
       checkpoint: jepa_wm_wall
       data_stats: {action_mean: null, action_std: null, proprio_mean: null, proprio_std: null}
+  # The encoder swap in official mode (Table 3, Figure 2, Table 7): each released frozen encoder,
+  # named by its `checkpoints:` entry, under a DINO-WM predictor at the encoder's width trained in
+  # this DAG (the paper's swap models are not released) on the offline datasets re-rendered at
+  # image_size, with the local predictors' recipe and budget: only the backbone changes. DINOv2
+  # ViT-S/14 is the matched-budget control. Dims as the released files (arcbench.models.vjepa).
+  # GPU-sized: see README "Official mode" for the measured CPU cost.
+  swap:
+    image_size: 224 # the rendered frames; V-JEPA resizes them to its input_size (256) first
+    encode_batch: 16 # frames per encoder call
+    predictor: {depth: 6, num_heads: 16, dim_head: 64, mlp_dim: 2048, num_frames: 4, proprio_emb_dim: 20, action_emb_dim: 10}
+    backbones:
+      dinov2_vits14: {family: dinov2, img_size: 518, patch_size: 14, embed_dim: 384, depth: 12, num_heads: 6, mlp_ratio: 4.0}
+      vjepa1_vitl16: {family: vjepa, version: 1, embed_dim: 1024, depth: 24, num_heads: 16, mlp_hidden: 4096, img_size: 224, num_frames: 16, normalize_reps: false, input_size: 256}
+      vjepa2_vitl16: {family: vjepa, version: 2, embed_dim: 1024, depth: 24, num_heads: 16, mlp_hidden: 4096, img_size: 256, num_frames: 16, normalize_reps: false, input_size: 256}
+      vjepa2_vitg16: {family: vjepa, version: 2, embed_dim: 1408, depth: 40, num_heads: 22, mlp_hidden: 6144, img_size: 256, num_frames: 16, normalize_reps: true, input_size: 256}
 # Committed locks of the test split's anchors and candidates, per scale and env.
 locks: locks
 # Environment settings shared by every scale.

@@ -30,6 +30,8 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "encoder": ("model", "results/models/{env}/{variant}/encoder.pth"),
     "predictor": ("model", "results/models/{env}/{variant}/predictor.pth"),
     "predictor_epochs": ("model", "results/models/{env}/{variant}/predictor_ep{epochs}.pth"),
+    # the official encoder swap's predictor on a released frozen backbone
+    "swap_predictor": ("model", "results/models/{env}/swap/{backbone}/predictor.pth"),
     "scores": ("scores", "results/scores/{env}/{split}/{model}/{scorer}.parquet"),
     "latent_features": ("probe", "results/probe/{env}/{split}/latent_features.npz"),
     "selection": ("probe", "results/probe/{env}/selection.json"),

@@ -16,6 +16,7 @@ try:
     from arcbench.infra.config import validate as validate_config
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint
+    from arcbench.models.backbones import official_order, swap_arch, swap_backbones
     from arcbench.models.official import official_arch, official_data_stats
     from arcbench.planning.gap import gap_params
     from arcbench.planning.study import study_params
@@ -51,6 +52,8 @@ try:
             *config["gap"]["envs"],
         }
     }
+    # the encoder swap's backbones of the model source: name -> model, label, paper rows
+    SWAP = swap_backbones(config)
     GAP = {  # the closed-loop gap: each planner's episodes per env
         (env, planner): gap_params(config, STUDIES[env], planner)
         for env in config["gap"]["envs"]
@@ -80,13 +83,9 @@ FIGURES = (
     "replan_k",
     "vjepa_replan_k",
 )
-# The encoder-swap variants: only the frozen backbone's pre-training changes.
+# The local encoder-swap variants: only the frozen backbone's pre-training changes.
 ENCODER_OBJECTIVES = {"dinov2": "image", "vjepa": "video", "random": "none"}
-BACKBONES = {
-    "dinov2": "DINOv2-role image encoder (local)",
-    "vjepa": "V-JEPA-role video encoder (local)",
-    "random": "random-init frozen control (local)",
-}
+OFFICIAL_SWAP = official_order(config["official"]["swap"]["backbones"])
 # The probe's deployable scorers (score tables under results/scores/{env}/test/probe/).
 PROBE_SCORERS = ("probe", "hard_baseline", "context_alignment")
 # The topology-stress diagnostics (they read executed terminals by design).
@@ -131,6 +130,11 @@ wildcard_constraints:
     figure="|".join(FIGURES),
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
-    model="local|local_vjepa|local_random|local_ep[0-9]+|official|probe|diagnostic|masking|cadence|gap",
+    model="|".join(
+        ["local", "local_vjepa", "local_random", "local_ep[0-9]+", "official"]
+        + [f"official_{name}" for name in OFFICIAL_SWAP]
+        + ["probe", "diagnostic", "masking", "cadence", "gap"]
+    ),
+    backbone="|".join(OFFICIAL_SWAP) or "^$",
     planner="|".join(config["gap"]["planners"]),
     variant="dinov2|vjepa|random",

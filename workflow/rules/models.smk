@@ -1,6 +1,7 @@
 # Stage: local stand-in world models, trained per env on its offline dataset: the encoder
 # (masked-latent pre-training against an EMA target), then the predictor on its frozen latents.
-# Also which encoder and predictor files a model name stands for (local or released).
+# The official encoder swap's predictors on released frozen backbones are trained here too. Also
+# which encoder and predictor files a model name stands for (local, swap or released).
 
 
 include: "helpers/models.smk"
@@ -55,3 +56,26 @@ use rule train_predictor as train_predictor_epochs with:
         "logs/train_predictor_epochs/{env}/{variant}/ep{epochs}.log",
     benchmark:
         "benchmarks/train_predictor_epochs/{env}/{variant}/ep{epochs}.tsv"
+
+
+rule train_swap_predictor:
+    input:
+        data=P.dataset,
+        stats=P.dataset_stats,
+        encoder=path("checkpoint", name="{backbone}"),
+    output:
+        P.swap_predictor,
+    log:
+        "logs/train_swap_predictor/{env}/{backbone}.log",
+    benchmark:
+        "benchmarks/train_swap_predictor/{env}/{backbone}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["train"]
+    params:
+        threads=config["threads"]["train"],  # the numerics' thread count, whatever --cores
+        code=env_fingerprint("train_swap_predictor.py"),
+        settings=swap_settings,
+        env_settings=env_settings,
+    script:
+        "../scripts/train_swap_predictor.py"

@@ -32,11 +32,11 @@ def score_outputs(models=None, envs=None):
 
 
 def variant_outputs():
-    """Encoder-swap and undertraining scores (local models only; not part of the main job)."""
+    """Encoder-swap scores (and, for local models, the undertraining sweep's); not part of the
+    main job."""
+    swap = [b["model"] for b in SWAP.values() if b["model"] != MODEL]
     if MODEL != "local":
-        return []
-    main = config["local_models"]["variant"]
-    swap = [f"local_{v}" for v in ENCODER_OBJECTIVES if v != main]
+        return score_outputs(swap, envs=VARIANT_ENVS)
     epochs = config["scales"][SCALE]["training"]["undertraining_epochs"]
     return score_outputs(swap + [f"local_ep{e}" for e in epochs], envs=VARIANT_ENVS)
 
@@ -68,8 +68,7 @@ def table_outputs(*names):
 def all_targets():
     """Every table and figure the workflow defines; stages add theirs as they land."""
     local = MODEL == "local"
-    figures = [f for f in FIGURES if local or f != "vjepa_replan_k"]
-    figures += ["masking_example"] + (["vjepa_mirage_examples"] if local else [])
+    figures = [*FIGURES, "masking_example", "vjepa_mirage_examples"]
     return (
         dataset_outputs()
         + pool_outputs()
@@ -78,7 +77,7 @@ def all_targets():
         + [path("reproducibility"), path("leakage_all")]
         + (table_outputs("undertraining") if local else [])
         + table_outputs("official_audits", "maze_mirage")
-        + (table_outputs("vjepa_encoder_swap", "family_decomposition") if local else [])
+        + table_outputs("vjepa_encoder_swap", "family_decomposition")
         + table_outputs("repair")
         + [path("selection_audit"), path("reruns")]
         + table_outputs("topology_stress", "cem_budget", "paper_comparison")

@@ -300,15 +300,22 @@ properties:
   examples:
     type: object
     additionalProperties: false
-    required: [variant, frames, size]
+    required: [backbone, frames, size]
     properties:
-      variant: {enum: [dinov2, vjepa, random]}
+      backbone:
+        description: the encoder-swap backbone whose picks the examples show, per model source
+        type: object
+        additionalProperties: false
+        required: [local, official]
+        properties:
+          local: {enum: [dinov2, vjepa, random]}
+          official: {type: string, description: a backbone under official.swap.backbones}
       frames: {type: integer, minimum: 2}
       size: {type: integer, minimum: 16}
   official:
     type: object
     additionalProperties: false
-    required: [encoder, image_size, predictor, envs]
+    required: [encoder, image_size, predictor, envs, swap]
     properties:
       encoder:
         type: object
@@ -341,6 +348,57 @@ properties:
                 required: [action_mean, action_std, proprio_mean, proprio_std]
                 patternProperties:
                   ".*": {type: [array, "null"], items: {type: number}}
+      swap:
+        description: the official encoder swap - released frozen encoders under DINO-WM predictors trained in the DAG
+        type: object
+        additionalProperties: false
+        required: [image_size, encode_batch, predictor, backbones]
+        properties:
+          image_size: {type: integer, minimum: 1}
+          encode_batch: {type: integer, minimum: 1}
+          predictor:
+            type: object
+            additionalProperties: false
+            required: [depth, num_heads, dim_head, mlp_dim, num_frames, proprio_emb_dim, action_emb_dim]
+            properties:
+              depth: {type: integer, minimum: 1}
+              num_heads: {type: integer, minimum: 1}
+              dim_head: {type: integer, minimum: 1}
+              mlp_dim: {type: integer, minimum: 1}
+              num_frames: {type: integer, minimum: 2}
+              proprio_emb_dim: {type: integer, minimum: 1}
+              action_emb_dim: {type: integer, minimum: 1}
+          backbones:
+            description: released encoders by their checkpoints entry, with their dims
+            type: object
+            minProperties: 1
+            additionalProperties:
+              oneOf:
+                - type: object
+                  additionalProperties: false
+                  required: [family, img_size, patch_size, embed_dim, depth, num_heads, mlp_ratio]
+                  properties:
+                    family: {const: dinov2}
+                    img_size: {type: integer, minimum: 1}
+                    patch_size: {type: integer, minimum: 1}
+                    embed_dim: {type: integer, minimum: 1}
+                    depth: {type: integer, minimum: 1}
+                    num_heads: {type: integer, minimum: 1}
+                    mlp_ratio: {type: number, exclusiveMinimum: 0}
+                - type: object
+                  additionalProperties: false
+                  required: [family, version, embed_dim, depth, num_heads, mlp_hidden, img_size, num_frames, normalize_reps, input_size]
+                  properties:
+                    family: {const: vjepa}
+                    version: {enum: [1, 2]}
+                    embed_dim: {type: integer, minimum: 1}
+                    depth: {type: integer, minimum: 1}
+                    num_heads: {type: integer, minimum: 1}
+                    mlp_hidden: {type: integer, minimum: 1}
+                    img_size: {type: integer, minimum: 16}
+                    num_frames: {type: integer, minimum: 2}
+                    normalize_reps: {type: boolean}
+                    input_size: {type: integer, minimum: 16}
 $defs:
   planner:
     type: object

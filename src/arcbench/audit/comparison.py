@@ -4,7 +4,9 @@ The paper's cells are transcribed once into `workflow/data/paper_numbers.csv` (t
 the paper, env, row key, metric, value, which model the paper used). Each is matched to our
 table of the same name by env and, where the paper has several rows per env, by the row key:
 the `key` column of ours where it has one (several columns in one, e.g. protocol and scorer),
-else `backbone`, `scorer` or `method`. Nothing is matched by position.
+else `backbone`, `scorer` or `method`. A key may name several paper rows, `|`-joined: a row
+of ours that stands for each of them (the local V-JEPA-role stand-in for the paper's three
+V-JEPA backbones). Nothing is matched by position.
 """
 
 from __future__ import annotations
@@ -32,7 +34,8 @@ def _ours(table: pd.DataFrame, env: str, row: str) -> pd.DataFrame:
         key = next((k for k in ROW_KEYS if k in table.columns), None)
         if key is None:
             return match.iloc[0:0]
-        match = match[match[key].astype(str) == row]
+        keys = match[key].fillna("").astype(str)
+        match = match[[row in k.split("|") for k in keys]]
     return match
 
 

@@ -17,7 +17,7 @@ import torch
 
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
 from arcbench.models.normalisation import Normalisation
-from arcbench.models.predictor_adaln import AdaLNConfig
+from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
 from arcbench.models.train import (
     encode_frames,
     pretrain_encoder,
@@ -93,7 +93,8 @@ def train_local_predictor(
         latents,
         proprio,
         actions,
-        config,
+        AdaLNPredictor(config),
+        ProprioEncoder(config.proprio_dim, config.proprio_emb_dim),
         settings["epochs"],
         settings["batch"],
         settings["lr"],

@@ -27,7 +27,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig, normalise_images
-from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
+from arcbench.models.predictor_adaln import ProprioEncoder
 
 Progress = Callable[[int], None] | None
 
@@ -211,9 +211,10 @@ def random_encoder(config: ViTConfig, seed: int) -> DinoVisionTransformer:
 
 @torch.inference_mode()
 def encode_frames(
-    encoder: DinoVisionTransformer, images: np.ndarray, batch: int = 128, device: str = "cpu"
+    encoder: nn.Module, images: np.ndarray, batch: int = 128, device: str = "cpu"
 ) -> np.ndarray:
-    """uint8 [..., H, W, 3] -> float32 patch tokens [..., N, E] (the cached latents)."""
+    """uint8 [..., H, W, 3] -> float32 patch tokens [..., N, E] (the cached latents), through
+    the encoder's `patch_tokens` (DINOv2's, or a released V-JEPA encoder's)."""
     flat = images.reshape(-1, *images.shape[-3:])
     encoder = encoder.to(device).eval()
     out = [
@@ -227,7 +228,7 @@ def encode_frames(
 
 
 def _window_loss(
-    predictor: AdaLNPredictor,
+    predictor: nn.Module,
     z: torch.Tensor,
     p: torch.Tensor,
     a: torch.Tensor,
@@ -261,7 +262,8 @@ def train_predictor(
     latents: np.ndarray,
     proprio: np.ndarray,
     actions: np.ndarray,
-    config: AdaLNConfig,
+    predictor: nn.Module,
+    prop_enc: ProprioEncoder,
     epochs: int,
     batch: int,
     lr: float,
@@ -270,16 +272,16 @@ def train_predictor(
     rollout_steps: int = 2,
     progress: Progress = None,
     device: str = "cpu",
-) -> tuple[AdaLNPredictor, ProprioEncoder]:
-    """Train on all windows of `hist + rollout_steps - 1` frames.
+) -> tuple[nn.Module, ProprioEncoder]:
+    """Initialise and train a predictor (JEPA-WM's AdaLN, or DINO-WM's ViT on the encoder
+    swap's released backbones: the same call) with its proprio encoder on all windows of
+    `hist + rollout_steps - 1` frames.
 
     latents [T, F, N, E] (frozen), proprio [T, F, p] and model actions [T, F - 1, A], both
     already normalised. Loss per frame: visual MSE + proprio-feature MSE (targets from the
     proprio encoder, detached), over the teacher-forced outputs and each rollout step.
     """
     gen = torch.Generator().manual_seed(seed)
-    predictor = AdaLNPredictor(config)
-    prop_enc = ProprioEncoder(config.proprio_dim, config.proprio_emb_dim)
     init_weights(predictor, gen)
     init_weights(prop_enc, gen)
     predictor.to(device).train()

@@ -85,7 +85,7 @@ class WorldModel:
         return vis[-1], prop[-1]
 
 
-def _encoder(path: str | Path, arch: dict[str, Any]) -> DinoVisionTransformer | VJepaEncoder:
+def load_encoder(path: str | Path, arch: dict[str, Any]) -> DinoVisionTransformer | VJepaEncoder:
     """The frozen encoder of `arch` (`family`: `dinov2`, the default, in DINOv2's own key
     layout; or `vjepa`, a released V-JEPA encoder file, `arcbench.models.vjepa`)."""
     dims = {k: v for k, v in arch.items() if k != "family"}
@@ -119,7 +119,7 @@ def load_world_model(
             f"{predictor_path}: normalisation statistics incomplete (official.<env>.data_stats: {stats}); "
             "the released DATA_STATS must be configured for official models"
         )
-    encoder = _encoder(encoder_path, arch["encoder"])
+    encoder = load_encoder(encoder_path, arch["encoder"])
     dims = {k: v for k, v in arch["predictor"].items() if k != "family"}
     predictor: nn.Module
     if arch["predictor"].get("family", "adaln") == "dino_wm":

@@ -19,7 +19,16 @@ def vjepa_masking(entries: list[Entry], settings: dict[str, Any]) -> list[dict[s
     for e in entries:
         frame = tables.read("episodes", e["episodes"]).to_pandas()
         row = cadence_row(frame, settings["level"], settings["floor"])
-        rows.append({"env": e["env"], "backbone": e["backbone"], "model": e["model"], **row})
+        rows.append(
+            {
+                "env": e["env"],
+                "backbone": e["backbone"],
+                "backbone_label": e["label"],
+                "key": e["key"],  # the paper rows it is compared with
+                "model": e["model"],
+                **row,
+            }
+        )
     return rows
 
 
@@ -40,12 +49,13 @@ def _cells(row: dict[str, Any]) -> dict[str, str]:
 VJEPA_MASKING = TexSpec(
     [
         ("env", "Environment"),
-        ("backbone", "Backbone"),
+        ("backbone_label", "Backbone"),
         ("k1", "$k=1$ success [95\\% CI]"),
         ("k6", "$k=6$ success [95\\% CI]"),
         ("ratio_cell", "Ratio"),
     ],
-    "Encoder-swap closed-loop cadence: each local backbone with predictor, objective and CEM "
+    "Encoder-swap closed-loop cadence: each frozen backbone (a local stand-in, or a released "
+    "encoder under a predictor trained in this DAG) with predictor, objective and CEM "
     "budget fixed; intervals are seed-level (exact percentile bootstrap over seeds of the "
     "per-seed success rates), not per-episode McNemar intervals.",
     _cells,

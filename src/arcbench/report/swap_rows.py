@@ -31,6 +31,7 @@ def encoder_swap(entries: list[Entry], settings: dict[str, Any]) -> Rows:
                 "env": entry["env"],
                 "backbone": entry["backbone"],
                 "backbone_label": entry["label"],
+                "key": entry["key"],  # the paper rows it is compared with
                 "model": model_label(scores),
                 **row,
                 "useful_of": f"{row['useful']}/{row['anchors']}",
@@ -54,7 +55,8 @@ ENCODER_SWAP = TexSpec(
         ("top_pick_families", "Dominant top-pick family"),
     ],
     "Controlled encoder-swap audit: only the frozen visual backbone changes (predictor, "
-    "objective, candidates and training budget fixed); models trained locally in this DAG.",
+    "objective, candidates and training budget fixed). Each row names its backbone: a local "
+    "stand-in, or a released encoder under a predictor trained in this DAG.",
     regret_cells,
 )
 
@@ -70,6 +72,7 @@ def family_decomposition(entries: list[Entry]) -> Rows:
                 "env": entry["env"],
                 "backbone": entry["backbone"],
                 "backbone_label": entry["label"],
+                "key": entry["key"],  # the paper rows it is compared with
                 "model": model_label(scores),
                 **family_rows(scores, costs, candidates),
             }

@@ -7,18 +7,18 @@ def cadence_spec(wildcards):
 
 
 def cadence_entries(wildcards):
-    """Every env x backbone of the encoder swap's closed loop (local models only)."""
+    """Every env x backbone of the encoder swap's closed loop."""
     return [
         {
             "env": env,
-            "backbone": variant,
-            "model": backbone_model(variant),
-            "episodes": path(
-                "cadence_episodes", env=env, model=backbone_model(variant)
-            ),
+            "backbone": name,
+            "label": b["label"],
+            "key": b["key"],
+            "model": b["model"],
+            "episodes": path("cadence_episodes", env=env, model=b["model"]),
         }
         for env in VARIANT_ENVS
-        for variant in ENCODER_OBJECTIVES
+        for name, b in SWAP.items()
     ]
 
 

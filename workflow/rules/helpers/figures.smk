@@ -1,9 +1,14 @@
 # Input helpers and params of the figures stage's rules (figures.smk).
 
 
+def examples_backbone():
+    """The encoder-swap backbone whose picks the examples show, for the model source."""
+    return SWAP[config["examples"]["backbone"][config["models"]]]
+
+
 def examples_entries(wildcards):
-    """The test pools of Push-T and MetaWorld scored by the examples' backbone variant."""
-    return pool_entries(VARIANT_ENVS, [backbone_model(config["examples"]["variant"])])
+    """The test pools of Push-T and MetaWorld scored by the examples' backbone."""
+    return pool_entries(VARIANT_ENVS, [examples_backbone()["model"]])
 
 
 def examples_settings(wildcards):
@@ -11,6 +16,6 @@ def examples_settings(wildcards):
     return {
         "frames": ex["frames"],
         "size": ex["size"],
-        "label": f"{BACKBONES[ex['variant']]} + official_l2",
+        "label": f"{examples_backbone()['label']} + official_l2",
         "env_settings": pool_env_settings(config),
     }

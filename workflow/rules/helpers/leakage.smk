@@ -24,11 +24,7 @@ def leakage_inputs(wildcards):
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
             + [e[k] for e in masking_entries(wildcards) for k in ("episodes", "probe")]
             + [f for env in config["gap"]["envs"] for f in gap_outputs(env)]
-            + (
-                [e["episodes"] for e in cadence_entries(wildcards)]
-                if MODEL == "local"
-                else []
-            )
+            + [e["episodes"] for e in cadence_entries(wildcards)]
         )
     if wildcards.model == "probe":
         return probe_outputs(wildcards.env)

@@ -53,8 +53,38 @@ def local_model(name):
     return variant, predictor
 
 
+def swap_settings(wildcards):
+    """The official encoder swap's predictor on one released backbone: its architecture and
+    the local predictors' training recipe and budget (the same for every backbone)."""
+    lm, swap = config["local_models"], config["official"]["swap"]
+    return {
+        "arch": swap_arch(config, wildcards.backbone, wildcards.env),
+        "epochs": config["scales"][SCALE]["training"]["predictor_epochs"],
+        "batch": lm["predictor_batch"],
+        "lr": lm["predictor_lr"],
+        "hist": lm["hist"],
+        "rollout_steps": lm["rollout_steps"],
+        "encode_batch": swap["encode_batch"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+def swap_backbone(model):
+    """The released backbone of an official encoder-swap model name (None for other models)."""
+    name = model.removeprefix("official_")
+    return name if model.startswith("official_") and name in OFFICIAL_SWAP else None
+
+
 def model_files(wildcards):
-    """Encoder and predictor of the scored model: trained locally, or the fetched releases."""
+    """Encoder and predictor of the scored model: trained locally, a released encoder under a
+    predictor trained here (the official encoder swap), or the fetched releases."""
+    backbone = swap_backbone(wildcards.model)
+    if backbone:
+        return {
+            "encoder": path("checkpoint", name=backbone),
+            "predictor": path("swap_predictor", env=wildcards.env, backbone=backbone),
+        }
     if wildcards.model.startswith("local"):
         variant, epochs = local_model(wildcards.model)
         where = {"env": wildcards.env, "variant": variant}
@@ -70,10 +100,3 @@ def model_files(wildcards):
         "encoder": path("checkpoint", name=official["encoder"]["checkpoint"]),
         "predictor": path("checkpoint", name=name),
     }
-
-
-def backbone_model(variant):
-    """The model name of a local encoder-swap variant (the main variant is `local`)."""
-    return (
-        "local" if variant == config["local_models"]["variant"] else f"local_{variant}"
-    )

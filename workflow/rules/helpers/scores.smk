@@ -3,11 +3,16 @@
 
 def score_settings(wildcards):
     """How a pool is scored; for official models also the released dims and DATA_STATS."""
-    local = wildcards.model.startswith("local")
+    local, backbone = wildcards.model.startswith("local"), swap_backbone(
+        wildcards.model
+    )
+    source = "trained locally in this DAG" if local else "official release"
+    if backbone:
+        source = f"released {backbone} encoder, predictor trained in this DAG"
     settings = {
         "device": config["device"],
         "batch": config["scoring"]["batch"],
-        "source": "trained locally in this DAG" if local else "official release",
+        "source": source,
         "official": {
             "alpha": config["scoring"]["alpha"],
             "ctxt_window": config["scoring"]["ctxt_window"],

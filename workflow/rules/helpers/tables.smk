@@ -58,11 +58,12 @@ def maze_mirage_entries(wildcards):
 
 
 def encoder_swap_entries(wildcards):
-    """Push-T and MetaWorld test pools scored by every local backbone variant."""
+    """Push-T and MetaWorld test pools scored by every backbone of the encoder swap (the local
+    stand-ins, or the released encoders under predictors trained here)."""
     return [
-        {**entry, "backbone": variant, "label": BACKBONES[variant]}
-        for variant in ENCODER_OBJECTIVES
-        for entry in pool_entries(VARIANT_ENVS, [backbone_model(variant)])
+        {**entry, "backbone": name, "label": b["label"], "key": b["key"]}
+        for name, b in SWAP.items()
+        for entry in pool_entries(VARIANT_ENVS, [b["model"]])
     ]
 
 
@@ -75,8 +76,7 @@ def comparison_tables(wildcards=None):
     """Our tables that the paper comparison reads, by the name the paper data file uses."""
     names = ["official_audits", "maze_mirage", "repair", "topology_stress"]
     names += ["masking", "mirage_enrichment", "replan_k", "closed_loop_gap"]
-    if MODEL == "local":
-        names += ["vjepa_encoder_swap", "vjepa_masking"]
+    names += ["vjepa_encoder_swap", "vjepa_masking"]
     return {name: path("table_csv", table=name) for name in names}
 
 
