@@ -31,6 +31,29 @@ def test_cells_are_matched_by_env_and_row_key(tmp_path: Path) -> None:
     ]
 
 
+def test_a_key_may_stand_for_several_paper_rows_and_may_be_empty(tmp_path: Path) -> None:
+    """The local V-JEPA-role stand-in is compared with each V-JEPA row; a released encoder's
+    row only with its own; a row with no paper counterpart (empty key) with none."""
+    path = tmp_path / "paper.csv"
+    path.write_text(
+        "table,paper_source,env,row,metric,paper_value,paper_model\n"
+        "swap,Table 3,pusht,vjepa1_vitl16,hit@1,0.087,V-JEPA 1\n"
+        "swap,Table 3,pusht,vjepa2_vitg16,hit@1,0.052,V-JEPA 2 G\n"
+    )
+    local = pd.DataFrame(
+        {"env": ["pusht", "pusht"], "key": ["vjepa1_vitl16|vjepa2_vitg16", None],
+         "hit@1": [0.25, 0.5], "model": ["local_vjepa", "local_random"]}
+    )  # fmt: skip
+    out = compare(read_paper(str(path)), {"swap": local})
+    assert out["our_model"].tolist() == ["local_vjepa", "local_vjepa"]
+    official = local.assign(key=["vjepa1_vitl16", "vjepa2_vitg16"], model=["v1", "g"])
+    out = compare(read_paper(str(path)), {"swap": official})
+    assert out[["row", "ours", "our_model"]].values.tolist() == [
+        ["vjepa1_vitl16", 0.25, "v1"],
+        ["vjepa2_vitg16", 0.5, "g"],
+    ]
+
+
 def test_bad_paper_file_and_unknown_table_are_errors(tmp_path: Path) -> None:
     path = tmp_path / "paper.csv"
     path.write_text("table,env\nx,pusht\n")

@@ -83,7 +83,11 @@ def test_released_backbones_run_tables_3_and_7_through_the_local_rules(tmp_path:
         where = ["--config", str(REPO / "config.yaml"), "--configfile", str(wf.write_overlay())]
         assert wf.arcbench(*issue, *where).returncode == 0
     tables = ["results/tables/vjepa_encoder_swap.csv", "results/tables/vjepa_masking.csv"]
-    wf.snakemake(*tables)
+    figures = [
+        f"results/figures/{name}.png" for name in ("vjepa_mirage_examples", "vjepa_replan_k")
+    ]
+    wf.snakemake(*tables, *figures)
+    assert all((wf.workdir / f).stat().st_size > 0 for f in figures)  # Figures 2 and 6
     swap = pd.read_csv(wf.workdir / tables[0])
     models = [f"official_{name}" for name in WIDTHS]
     # backbone-major, as the local table; each row keyed to its own paper row
