@@ -60,7 +60,7 @@ bench: $(STAMP) $(BENCH_STAMP)
 	$(BENCH_VENV)/bin/python -m bench.peer_cem
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests bench workflow/scripts
+	$(BIN)/ruff check src tests bench workflow/scripts examples
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/snakemake --lint
 

@@ -109,6 +109,10 @@ examples:
   backbone: {local: vjepa, official: vjepa2_vitg16}
   frames: 6
   size: 96
+# Your own world models (README "Audit your own world model"): each is scored on every pool of
+# `scoring:` by the score rule (traced, leakage-audited, fingerprinted by its source files) and
+# audited in results/tables/plugin_audits.csv; examples/ holds two worked ones.
+plugins: {}
 # Official mode (models: official): the released checkpoints and their dims. DATA_STATS are the
 # released normalisation statistics per env dimension; only Push-T's action statistics are
 # known to this project (DINO-WM's pusht_dset.py); the rest stay null, and official scoring of

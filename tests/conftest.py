@@ -22,7 +22,15 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
-REPO_PARTS = ("Snakefile", "config.yaml", "environment.lock", "workflow", "src", "locks")
+REPO_PARTS = (
+    "Snakefile",
+    "config.yaml",
+    "environment.lock",
+    "workflow",
+    "src",
+    "locks",
+    "examples",
+)
 
 
 def copy_repo(dest: Path) -> Path:

@@ -10,6 +10,7 @@ from conftest import Workflow
 
 from arcbench import layout
 from arcbench.infra.config import load_yaml
+from arcbench.models.backbones import swap_backbones
 from arcbench.probe.table import REPAIR, repair_rows
 from arcbench.report import rows, swap_rows
 from arcbench.report.writers import table_bytes, to_csv
@@ -53,14 +54,11 @@ def test_audit_tables_are_their_row_builders(smoke: Workflow, monkeypatch) -> No
     assert all(0 <= r["wrong_rate"] <= 1 and r["useful"] <= r["anchors"] for r in official)
     mirage = rows.maze_mirage(_entries(("pointmaze", "wall"), ("local",)), settings)
     assert table_bytes(mirage, rows.MAZE_MIRAGE) == _table("maze_mirage")
+    backbones = swap_backbones(load_yaml(smoke.repo / "config.yaml"))  # the local stand-ins
     swap = [
-        {**e, "backbone": variant, "label": label}
-        for variant, model, label in (
-            ("dinov2", "local", "DINOv2-role image encoder (local)"),
-            ("vjepa", "local_vjepa", "V-JEPA-role video encoder (local)"),
-            ("random", "local_random", "random-init frozen control (local)"),
-        )
-        for e in _entries(("pusht", "metaworld"), (model,))
+        {**e, "backbone": name, "label": b["label"], "key": b["key"]}
+        for name, b in backbones.items()
+        for e in _entries(("pusht", "metaworld"), (b["model"],))
     ]
     table = swap_rows.encoder_swap(swap, settings)
     assert table_bytes(table, swap_rows.ENCODER_SWAP) == _table("vjepa_encoder_swap")

@@ -1,6 +1,7 @@
 # Bootstrap and constants: the editable-install check, config validation (before any key is
 # read), the names every stage shares, code fingerprints and wildcard constraints. Each stage's
 # input helpers live beside its rules; target lists are in targets.smk.
+import dataclasses
 import re
 from argparse import Namespace
 from pathlib import Path
@@ -18,6 +19,8 @@ try:
     from arcbench.infra.fingerprint import code_fingerprint
     from arcbench.models.backbones import official_order, swap_arch, swap_backbones
     from arcbench.models.official import official_arch, official_data_stats
+    from arcbench.models.plugin_specs import plugin_specs, source_fingerprint
+    from arcbench.models.plugin_specs import source_files as plugin_source_files
     from arcbench.planning.gap import gap_params
     from arcbench.planning.study import study_params
     from arcbench.pools.candidates import env_settings as pool_env_settings
@@ -54,6 +57,8 @@ try:
     }
     # the encoder swap's backbones of the model source: name -> model, label, paper rows
     SWAP = swap_backbones(config)
+    # users' world models (arcbench.models.plugins), scored as model `plugin_<name>`
+    PLUGINS = {f"plugin_{n}": spec for n, spec in plugin_specs(config, REPO).items()}
     GAP = {  # the closed-loop gap: each planner's episodes per env
         (env, planner): gap_params(config, STUDIES[env], planner)
         for env in config["gap"]["envs"]
@@ -133,6 +138,7 @@ wildcard_constraints:
     model="|".join(
         ["local", "local_vjepa", "local_random", "local_ep[0-9]+", "official"]
         + [f"official_{name}" for name in OFFICIAL_SWAP]
+        + list(PLUGINS)
         + ["probe", "diagnostic", "masking", "cadence", "gap"]
     ),
     backbone="|".join(OFFICIAL_SWAP) or "^$",

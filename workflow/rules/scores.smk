@@ -22,13 +22,32 @@ rule score:
     threads: config["threads"]["score"]
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
-        code=env_fingerprint("score.py"),
+        code=score_code,
         settings=score_settings,
         env_settings=env_settings,
         scorers=config["scoring"]["scorers"],
         trace=True,  # record the files it opens, for the leakage audit
+        plugin_code=plugin_code,  # a plug-in's source folders count as code in the trace
     script:
         "../scripts/score.py"
+
+
+# A plug-in that scores candidates itself (kind `scorer`): the same job, one `plugin` table.
+use rule score as score_plugin with:
+    output:
+        path("scores", env="{env}", split="{split}", model="{model}", scorer="plugin"),
+    log:
+        "logs/score_plugin/{env}/{split}/{model}.log",
+    benchmark:
+        "benchmarks/score_plugin/{env}/{split}/{model}.tsv"
+    params:
+        threads=config["threads"]["score"],
+        code=score_code,
+        settings=score_settings,
+        env_settings=env_settings,
+        scorers=["plugin"],
+        trace=True,
+        plugin_code=plugin_code,
 
 
 rule reproducibility:

@@ -37,6 +37,20 @@ rule official_audits:
         "../scripts/official_audits.py"
 
 
+# Users' world models (plug-ins) audited exactly as Table 2: same script, same columns.
+use rule official_audits as plugin_audits with:
+    input:
+        audited(plugin_audits_entries),
+    output:
+        **table_files("plugin_audits"),
+    log:
+        "logs/plugin_audits/all.log",
+    params:
+        code=fingerprint("official_audits.py"),
+        entries=plugin_audits_entries,
+        settings=audit_settings,
+
+
 rule maze_mirage:
     input:
         audited(maze_mirage_entries),

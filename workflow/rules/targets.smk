@@ -27,7 +27,7 @@ def score_outputs(models=None, envs=None):
         for model in (models or [MODEL])
         for env in (envs or sc["envs"])
         for split in sc["splits"]
-        for scorer in sc["scorers"]
+        for scorer in model_scorers(model)
     ]
 
 
@@ -39,6 +39,11 @@ def variant_outputs():
         return score_outputs(swap, envs=VARIANT_ENVS)
     epochs = config["scales"][SCALE]["training"]["undertraining_epochs"]
     return score_outputs(swap + [f"local_ep{e}" for e in epochs], envs=VARIANT_ENVS)
+
+
+def plugin_outputs():
+    """Every configured plug-in's score tables of the scored pools (none configured: none)."""
+    return score_outputs(list(PLUGINS)) if PLUGINS else []
 
 
 def probe_outputs(env):
@@ -74,6 +79,7 @@ def all_targets():
         + pool_outputs()
         + score_outputs()
         + variant_outputs()
+        + plugin_outputs()
         + [path("reproducibility"), path("leakage_all")]
         + (table_outputs("undertraining") if local else [])
         + table_outputs("official_audits", "maze_mirage")
@@ -85,5 +91,6 @@ def all_targets():
             "masking", "replan_k", "mirage_enrichment", "planning_diagnosis"
         )
         + table_outputs("closed_loop_gap")
+        + (table_outputs("plugin_audits") if PLUGINS else [])
         + [path(f"figure_{ext}", figure=f) for f in figures for ext in ("pdf", "png")]
     )

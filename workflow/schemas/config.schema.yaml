@@ -312,6 +312,23 @@ properties:
           official: {type: string, description: a backbone under official.swap.backbones}
       frames: {type: integer, minimum: 2}
       size: {type: integer, minimum: 16}
+  plugins:
+    description: users' world models, scored and audited by the same rules (arcbench.models.plugins)
+    type: object
+    propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [kind, factory]
+      properties:
+        kind: {enum: [latent, scorer], description: "latent: a LatentWorldModel; scorer: a CandidateScorer"}
+        factory: {type: string, pattern: "^[A-Za-z_][A-Za-z0-9_.]*:[A-Za-z_][A-Za-z0-9_]*$"}
+        path: {type: string, description: folder prepended to sys.path (relative to the checkout)}
+        args: {type: object, description: keyword arguments of the factory}
+        inputs:
+          description: files the DAG provides, passed to the factory by key ({env} is filled in)
+          type: object
+          additionalProperties: {type: string}
   official:
     type: object
     additionalProperties: false

@@ -46,6 +46,7 @@ _POOL_AND_MODEL = frozenset({"anchors", "candidates", "model", "checkpoint"})
 _PROBE = frozenset({"anchors", "candidates", "probe"})
 POLICIES: dict[str, Policy] = {
     "score": Policy(_POOL_AND_MODEL),
+    "score_plugin": Policy(_POOL_AND_MODEL),  # a plug-in that scores candidates itself
     "probe_features": Policy(_POOL_AND_MODEL),
     "probe_select": Policy(_PROBE, frozenset({"train", "val"})),
     "probe_evaluate": Policy(_PROBE | {"registry"}, frozenset({"train", "val"})),

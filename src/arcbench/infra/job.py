@@ -112,7 +112,8 @@ class Job:
         tracing.mark_end()
         paths = tracing.read_opens(trace)
         own = set(self.outputs) | set(self._written.values())
-        places = tracing.Places(Path.cwd(), self.store, code=CODE)
+        plugin = tuple(Path(p) for p in self.params.get("plugin_code") or ())  # its sources
+        places = tracing.Places(Path.cwd(), self.store, code=CODE + plugin)
         entries = tracing.resolve(paths, places, Records(self.store).producers, own)
         plain = ("system", "code", "store-internal")
         self.extra["opened_recognised"] = {k: sum(e["role"] == k for e in entries) for k in plain}

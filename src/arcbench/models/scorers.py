@@ -44,6 +44,8 @@ SCORERS = {
         Scorer("probe", "deployable"),
         Scorer("hard_baseline", "deployable"),
         Scorer("context_alignment", "deployable"),
+        # a plug-in's own `score(context, goal, candidate_actions)` (arcbench.models.plugins)
+        Scorer("plugin", "deployable"),
         Scorer("terminal_euclidean", "diagnostic", metric="euclidean"),
         Scorer("terminal_manhattan", "diagnostic", metric="manhattan"),
     )

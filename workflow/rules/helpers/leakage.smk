@@ -20,6 +20,7 @@ def leakage_inputs(wildcards):
         return (
             score_outputs()
             + variant_outputs()
+            + plugin_outputs()
             + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
             + [e[k] for e in masking_entries(wildcards) for k in ("episodes", "probe")]

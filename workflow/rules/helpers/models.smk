@@ -78,7 +78,11 @@ def swap_backbone(model):
 
 def model_files(wildcards):
     """Encoder and predictor of the scored model: trained locally, a released encoder under a
-    predictor trained here (the official encoder swap), or the fetched releases."""
+    predictor trained here (the official encoder swap), or the fetched releases; a plug-in's
+    declared input files."""
+    if wildcards.model in PLUGINS:  # the files a plug-in declared, per env
+        spec = PLUGINS[wildcards.model]
+        return {k: v.format(env=wildcards.env) for k, v in spec.inputs.items()}
     backbone = swap_backbone(wildcards.model)
     if backbone:
         return {

@@ -18,12 +18,41 @@ def score_settings(wildcards):
             "ctxt_window": config["scoring"]["ctxt_window"],
         },
     }
+    if wildcards.model in PLUGINS:
+        spec = PLUGINS[wildcards.model]
+        settings["source"] = f"plug-in {spec.factory}"
+        settings["plugin"] = dataclasses.asdict(spec)
+        settings["plugin_sha256"] = source_fingerprint(spec)
     if wildcards.model == "official":
         settings["official"]["arch"] = official_arch(config["official"], wildcards.env)
         settings["official"]["data_stats"] = official_data_stats(
             config["official"], wildcards.env
         )
     return settings
+
+
+def model_scorers(model):
+    """The score tables a model's score job writes: the configured latent objectives, or
+    `plugin` for a plug-in that is a scorer rather than a latent unroller."""
+    if model in PLUGINS and PLUGINS[model].kind == "scorer":
+        return ["plugin"]
+    return config["scoring"]["scorers"]
+
+
+def score_code(wildcards):
+    """The score job's code fingerprint; a plug-in's source files are part of it."""
+    code = env_fingerprint("score.py")(wildcards)
+    if wildcards.model in PLUGINS:
+        code += "+" + source_fingerprint(PLUGINS[wildcards.model])
+    return code
+
+
+def plugin_code(wildcards):
+    """Folders the trace counts as code: the plug-in's sources (none for built-in models)."""
+    if wildcards.model not in PLUGINS:
+        return []
+    spec = PLUGINS[wildcards.model]
+    return sorted({str(f.parent) for f in plugin_source_files(spec)})
 
 
 def reproducibility_tables(wildcards):

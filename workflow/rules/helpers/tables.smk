@@ -52,6 +52,20 @@ def official_audits_entries(wildcards):
     return pool_entries(("pusht", "metaworld"), [MODEL])
 
 
+def plugin_audits_entries(wildcards):
+    """Every scored env's test pool under each plug-in (Table 2's columns): a latent plug-in
+    with the official L2 objective, a scorer plug-in with its own scores."""
+    return [
+        {**entry, "plugin": PLUGINS[model].name}
+        for model in PLUGINS
+        for entry in pool_entries(
+            config["scoring"]["envs"],
+            [model],
+            scorer="plugin" if PLUGINS[model].kind == "scorer" else "official_l2",
+        )
+    ]
+
+
 def maze_mirage_entries(wildcards):
     """PointMaze and Wall test pools scored by the configured model with the official L2."""
     return pool_entries(("pointmaze", "wall"), [MODEL])
