@@ -7,16 +7,18 @@ STAMP := $(VENV)/.installed
 TARGET ?= results/tables/official_audits.csv
 PIP_QUIET := --quiet --disable-pip-version-check --no-input
 
-.PHONY: run test bench lock lint venv sysdeps
+.PHONY: run test bench lock lint venv sysdeps sysdeps-test report
 
 venv: $(STAMP)
 
-# System packages the workflow and tests need, by the command that must exist: strace (the
-# leakage audit traces scorer jobs). Installed with apt-get when missing and this user can
-# (root, or password-less sudo); otherwise set-up stops here naming the exact command.
-SYSDEPS := strace
-sysdeps:
-	@missing=""; for p in $(SYSDEPS); do command -v $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+# System packages the workflow and tests need, as command:package: strace (the leakage audit
+# traces scorer jobs), Chromium and its driver (the report test clicks through the HTML report).
+# Installed with apt-get when missing and this user can (root, or password-less sudo);
+# otherwise set-up stops here naming the exact command.
+RUN_DEPS := strace:strace
+TEST_DEPS := $(RUN_DEPS) chromium:chromium chromedriver:chromium-driver
+define install_missing
+missing=""; for p in $(1); do command -v $${p%%:*} >/dev/null 2>&1 || missing="$$missing $${p#*:}"; done; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" -eq 0 ]; then SUDO=""; elif sudo -n true 2>/dev/null; then SUDO="sudo -n"; \
 	  else echo "set-up: missing system packages:$$missing; install them with: sudo apt-get install -y$$missing" >&2; exit 1; fi; \
@@ -25,6 +27,11 @@ sysdeps:
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq$$missing \
 	    || { echo "set-up: apt-get could not install$$missing; run: sudo apt-get install -y$$missing" >&2; exit 1; }; \
 	fi
+endef
+sysdeps:
+	@$(call install_missing,$(RUN_DEPS))
+sysdeps-test:
+	@$(call install_missing,$(TEST_DEPS))
 
 # --no-deps: the lock is the complete, resolved set, so pip must not resolve again
 # (and can never pull a CUDA build of torch behind our back).
@@ -39,7 +46,14 @@ $(STAMP): environment.lock pyproject.toml
 run: sysdeps $(STAMP)
 	$(BIN)/snakemake --cores all $(TARGET)
 
-test: sysdeps $(STAMP)
+# The HTML report of the configured run: every table and figure with caption and lineage,
+# grouped by the paper's sections (builds what is missing first).
+REPORT ?= results/report.html
+report: sysdeps $(STAMP)
+	$(BIN)/snakemake --cores all report_pages
+	$(BIN)/snakemake --report $(REPORT) report_pages
+
+test: sysdeps-test $(STAMP)
 	$(BIN)/pytest
 
 # The planner's peer benchmark runs in a venv of its own: our lock plus the peer package,

@@ -5,6 +5,9 @@
 configfile: workflow.source_path("config.yaml")
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/targets.smk"
 include: "workflow/rules/checkpoints.smk"
@@ -19,6 +22,7 @@ include: "workflow/rules/closed_loop.smk"
 include: "workflow/rules/cadence.smk"
 include: "workflow/rules/gap.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:

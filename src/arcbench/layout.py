@@ -7,7 +7,7 @@ has the role `other`; a test checks that every file a build writes has a known o
 
 Roles are what the leakage audit reasons about: `costs` (true costs and executed terminals),
 `anchors`, `candidates`, `scores`, `model`, `dataset`, `checkpoint`, `probe`, `episodes`
-(closed-loop episodes and their trajectories), `audit`, `table`, `figure`.
+(closed-loop episodes and their trajectories), `audit`, `table`, `figure`, `report`.
 """
 
 from __future__ import annotations
@@ -65,6 +65,8 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "table_tex": ("table", "results/tables/{table}.tex"),
     "figure_pdf": ("figure", "results/figures/{figure}.pdf"),
     "figure_png": ("figure", "results/figures/{figure}.png"),
+    # the HTML report's result pages (a table's rows or a figure, caption, provenance)
+    "report_page": ("report", "results/report/pages/{page}.html"),
 }
 
 # A figure is drawn from the table of its name, unless named here (Figure 6 from Table 7).

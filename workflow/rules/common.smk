@@ -25,6 +25,7 @@ try:
     from arcbench.planning.study import study_params
     from arcbench.pools.candidates import env_settings as pool_env_settings
     from arcbench.pools.candidates import spec_from_config
+    from arcbench.report.sections import PAGES
 except ImportError as err:
     raise WorkflowError(
         f"the arcbench package is not importable ({err}); run `make venv` and use .venv/bin/snakemake"

@@ -90,7 +90,7 @@ def all_targets():
         + table_outputs(
             "masking", "replan_k", "mirage_enrichment", "planning_diagnosis"
         )
-        + table_outputs("closed_loop_gap")
+        + table_outputs("closed_loop_gap", "vjepa_masking")
         + (table_outputs("plugin_audits") if PLUGINS else [])
         + [path(f"figure_{ext}", figure=f) for f in figures for ext in ("pdf", "png")]
     )

@@ -1,0 +1,99 @@
+"""The HTML report's result pages: every table as a table, every figure as its image, each with
+its caption, the rule, code fingerprint and parameters of the job that made it, and its
+rendered lineage (`arcbench prov`).
+
+Snakemake's report shows a CSV only as a download, so each result is given to it as one
+self-contained HTML page (no external files: the figure is inlined as a data URI), which the
+report embeds. Pages are built from the artifacts and their run records in the store, so a page
+says exactly what `arcbench prov` says of the same file.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import io
+import json
+from pathlib import Path
+from typing import Any
+
+from arcbench.infra.lineage import format_tree, lineage
+from arcbench.infra.records import Records
+from arcbench.infra.store import Store, sha256_file
+
+STYLE = """
+body { font-family: sans-serif; margin: 1.5em; color: #222; }
+table.arc { border-collapse: collapse; font-size: 13px; }
+table.arc th, table.arc td { border: 1px solid #bbb; padding: 3px 6px; text-align: right; }
+table.arc th { background: #eee; position: sticky; top: 0; }
+table.arc td:first-child, table.arc th:first-child { text-align: left; }
+.caption { max-width: 60em; margin-bottom: 1em; }
+pre { background: #f6f6f6; padding: 0.6em; font-size: 12px; overflow-x: auto; }
+img.figure { max-width: 100%; border: 1px solid #ddd; }
+"""
+
+
+def table_html(csv_bytes: bytes) -> str:
+    """A CSV's rows as an HTML table (every column, values as written)."""
+    rows = list(csv.reader(io.StringIO(csv_bytes.decode())))
+    if not rows:
+        return '<table class="arc"></table>'
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in rows[0])
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows[1:]
+    )
+    return f'<table class="arc" data-rows="{len(rows) - 1}"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+
+
+def figure_html(png: bytes, alt: str) -> str:
+    """A PNG inlined as a data URI, so the page needs no other file."""
+    data = base64.b64encode(png).decode()
+    return f'<img class="figure" alt="{html.escape(alt)}" src="data:image/png;base64,{data}">'
+
+
+def provenance(store: Store, path: str) -> dict[str, Any]:
+    """The producing job's rule, wildcards, code fingerprint and params, and the lineage text."""
+    records = Records(store)
+    producers = records.producers(sha256_file(path))
+    record = next(
+        (r for _, r in producers if any(o["path"] == path for o in r["outputs"])),
+        producers[0][1] if producers else None,
+    )
+    if record is None:
+        raise FileNotFoundError(f"{path}: no run record in the store {store.root}")
+    params = {k: v for k, v in record["params"].items() if k != "code"}
+    return {
+        "rule": record["rule"],
+        "wildcards": record["wildcards"],
+        "code": record["code"],
+        "params": params,
+        "lineage": format_tree(lineage(store, path)),
+    }
+
+
+def page(title: str, caption: str, body: str, path: str, prov: dict[str, Any]) -> bytes:
+    """One result page: title, caption, the result, then where it came from."""
+    params = json.dumps(prov["params"], indent=1, sort_keys=True, default=str)
+    wildcards = " ".join(f"{k}={v}" for k, v in prov["wildcards"].items()) or "-"
+    text = f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>{html.escape(title)}</title><style>{STYLE}</style></head>
+<body>
+<h2>{html.escape(title)}</h2>
+<div class="caption">{html.escape(caption)}</div>
+<p><code>{html.escape(path)}</code> - <a href="#lineage">lineage (arcbench prov)</a></p>
+<div class="result">{body}</div>
+<h3>Made by</h3>
+<p>rule <code class="rule">{html.escape(prov["rule"])}</code> [{html.escape(wildcards)}],
+code <code>{html.escape(str(prov["code"]))}</code></p>
+<details><summary>parameters</summary><pre>{html.escape(params)}</pre></details>
+<h3 id="lineage">Lineage (<code>arcbench prov {html.escape(path)}</code>)</h3>
+<pre class="lineage">{html.escape(prov["lineage"])}</pre>
+</body></html>
+"""
+    return text.encode()
+
+
+def caption_text(rst: Path) -> str:
+    """The caption file's text with rst emphasis markers dropped (the page shows plain text)."""
+    return " ".join(rst.read_text().replace("**", "").replace("``", "").split())

@@ -1,0 +1,43 @@
+# Input helpers of the report stage's rule (report.smk).
+
+
+def report_items():
+    """(page, source file) of every report page whose table or figure this run builds, in the
+    paper's order (arcbench.report.sections)."""
+    built = set(all_targets())
+    items = []
+    for page in PAGES:
+        kind = "table_csv" if page.kind == "table" else "figure_png"
+        source = path(kind, **{page.kind: page.name})
+        if source in built:
+            items.append((page, source))
+    return items
+
+
+def report_outputs():
+    """Each page, marked for Snakemake's report under its paper section with its caption."""
+    return {
+        page.page: report(
+            path("report_page", page=page.page),
+            caption=str(REPO / "workflow" / "report" / f"{page.page}.rst"),
+            category=page.section,
+            subcategory=page.subsection,
+            labels={"result": page.title},
+        )
+        for page, _ in report_items()
+    }
+
+
+def report_pages(wildcards):
+    """Per page: its source file, kind, title and caption file (the script's params)."""
+    return [
+        {
+            "page": page.page,
+            "source": source,
+            "kind": page.kind,
+            "title": page.title,
+            "caption": str(REPO / "workflow" / "report" / f"{page.page}.rst"),
+            "output": path("report_page", page=page.page),
+        }
+        for page, source in report_items()
+    ]

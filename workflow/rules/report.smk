@@ -1,0 +1,22 @@
+# Stage: the HTML report (`make report`, Snakemake's --report): one self-contained result page
+# per table and figure - its rows or image, caption, the producing job's rule, code and params,
+# and its lineage - marked for the report under the paper's sections.
+
+
+include: "helpers/report.smk"
+
+
+rule report_pages:
+    input:
+        [source for _, source in report_items()],
+    output:
+        **report_outputs(),
+    log:
+        "logs/report_pages/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("report_pages.py"),
+        pages=report_pages,
+    script:
+        "../scripts/report_pages.py"

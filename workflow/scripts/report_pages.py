@@ -1,0 +1,19 @@
+"""The HTML report's result pages: each table's rows or figure's image, its caption, and where it
+came from (rows and provenance: arcbench.report.html_pages)."""
+
+from pathlib import Path
+
+from arcbench.infra.job import job
+from arcbench.report import html_pages
+
+with job(snakemake) as j:
+    for item in snakemake.params.pages:
+        data = Path(item["source"]).read_bytes()
+        if item["kind"] == "table":
+            body = html_pages.table_html(data)
+        else:
+            body = html_pages.figure_html(data, item["title"])
+        caption = html_pages.caption_text(Path(item["caption"]))
+        prov = html_pages.provenance(j.store, item["source"])
+        page = html_pages.page(item["title"], caption, body, item["source"], prov)
+        j.write_bytes(item["output"], page)
