@@ -9,7 +9,7 @@ import pytest
 from arcbench import layout
 
 ROLES = {"checkpoint", "dataset", "anchors", "candidates", "costs", "model", "scores"}
-ROLES |= {"probe", "episodes", "audit", "table", "figure"}
+ROLES |= {"probe", "episodes", "audit", "table", "figure", "report"}
 
 
 def test_every_template_has_a_known_role_and_reads_back() -> None:

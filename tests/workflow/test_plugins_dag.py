@@ -1,6 +1,6 @@
 """Plug-ins in the DAG, on the session's smoke build: the two worked examples (the local JEPA-WM
 through the plug-in protocol, a chance-level scorer) scored by the score rule and audited in
-`plugin_audits`, and plug-ins that fail to import, return the wrong shape or NaN stopping with
+`plugin_audits`, the planner driving the JEPA-WM plug-in for Table 6's rows, and plug-ins that fail to import, return the wrong shape or NaN stopping with
 an error that names them."""
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ EXAMPLES = {
             "predictor": "results/models/{env}/dinov2/predictor.pth",
         },
         "args": {"alpha": 0.1, "ctxt_window": 2},
+        "closed_loop": True,  # the CEM planner drives it: Table 6's rows
     },
     "random": {"kind": "scorer", "factory": "random_scorer:build", "path": "examples"},
 }
@@ -31,12 +32,13 @@ ENVS = ["pusht", "wall"]
 
 def _with(smoke: Workflow, plugins: dict) -> Workflow:
     overlay = {**smoke.overlay, "plugins": plugins, "scoring": {"envs": ENVS}}
+    overlay["closed_loop"] = {"envs": ["pointmaze"]}
     return Workflow(repo=smoke.repo, workdir=smoke.workdir, overlay=overlay)
 
 
 def test_worked_examples_are_scored_and_audited_by_the_same_rules(smoke: Workflow) -> None:
     wf = _with(smoke, EXAMPLES)
-    wf.snakemake("results/tables/plugin_audits.csv")
+    wf.snakemake("results/tables/plugin_audits.csv", "results/tables/plugin_masking.csv")
     for env in ENVS:  # the built-in path and the plug-in path give the same scores
         builtin = pq.read_table(
             smoke.workdir / f"results/scores/{env}/test/local/official_l2.parquet"
@@ -55,6 +57,12 @@ def test_worked_examples_are_scored_and_audited_by_the_same_rules(smoke: Workflo
     assert table["model"].str.startswith(("plugin_jepa_wm", "plugin_random")).all()
     assert len(table) == 2 * len(ENVS)
     print(table[["env", "model", "mean_top1_regret", "hit@1", "spearman"]].to_string())
+    # the planner on the plug-in repeats the built-in model's episodes: the same Table 6 row
+    ours = pd.read_csv(wf.workdir / "results/tables/plugin_masking.csv")
+    builtin = pd.read_csv(smoke.workdir / "results/tables/masking.csv")
+    builtin = builtin[builtin["env"] == "pointmaze"].reset_index(drop=True)
+    assert list(ours["model"]) == ["plugin_jepa_wm"]
+    pd.testing.assert_frame_equal(ours.drop(columns="model"), builtin.drop(columns="model"))
     record = wf.arcbench("prov", "results/scores/pusht/test/plugin_random/plugin.parquet", "--json")
     assert json.loads(record.stdout)["job"]["rule"] == "score_plugin"
 

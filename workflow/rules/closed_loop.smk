@@ -27,6 +27,7 @@ rule masking_episodes:
         env_settings=env_settings,
         seed=config["seed"],
         trace=True,  # record the files it opens, for the leakage audit
+        plugin_code=plugin_code,  # a plug-in's source folders count as code in the trace
     script:
         "../scripts/closed_loop_episodes.py"
 
@@ -46,6 +47,20 @@ rule masking:
         settings=audit_settings,
     script:
         "../scripts/masking_table.py"
+
+
+# Plug-ins the planner drives (closed_loop: true): Table 6's rows, by the same script.
+use rule masking as plugin_masking with:
+    input:
+        plugin_masking_inputs,
+    output:
+        **table_files("plugin_masking"),
+    log:
+        "logs/plugin_masking/all.log",
+    params:
+        code=fingerprint("masking_table.py"),
+        entries=plugin_masking_entries,
+        settings=audit_settings,
 
 
 rule replan_k:

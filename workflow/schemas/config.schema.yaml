@@ -325,6 +325,7 @@ properties:
         factory: {type: string, pattern: "^[A-Za-z_][A-Za-z0-9_.]*:[A-Za-z_][A-Za-z0-9_]*$"}
         path: {type: string, description: folder prepended to sys.path (relative to the checkout)}
         args: {type: object, description: keyword arguments of the factory}
+        closed_loop: {type: boolean, description: "a latent plug-in the CEM planner drives: closed-loop masking rows"}
         inputs:
           description: files the DAG provides, passed to the factory by key ({env} is filled in)
           type: object

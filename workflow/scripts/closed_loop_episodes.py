@@ -1,11 +1,11 @@
-"""Closed-loop episodes of one env x model: the CEM planner on the frozen world model, every
-configured replan interval k on paired episodes (arcbench.planning.study)."""
+"""Closed-loop episodes of one env x model (or planning plug-in): the CEM planner on the frozen
+world model, every configured replan interval k on paired episodes (arcbench.planning.study)."""
 
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env
 from arcbench.infra.job import job
-from arcbench.models.world_model import load_world_model
+from arcbench.models.plugins import planning_model
 from arcbench.planning.study import StudySpec, check_disjoint, episode_tables, run_study
 from arcbench.runtime import configure_torch
 
@@ -14,12 +14,7 @@ with job(snakemake) as j:
     configure_torch(j.threads, p.settings["device"])
     spec = StudySpec.from_params(p.study)
     check_disjoint(spec.env, spec.seeds, p.pool_seeds)
-    model = load_world_model(
-        snakemake.input.encoder,
-        snakemake.input.predictor,
-        p.settings["official"],
-        p.settings["device"],
-    )
+    model = planning_model(snakemake.input, p.settings)  # built-in, or a plug-in
     env = make_env(spec.env, p.env_settings)
     with tqdm(total=len(spec.runs()), desc=f"{spec.env} episodes", mininterval=5.0) as bar:
         done = run_study(model, env, spec, p.seed, bar.update)

@@ -28,6 +28,7 @@ class PluginSpec:
     path: str | None = None
     args: dict[str, Any] = field(default_factory=dict)
     inputs: dict[str, str] = field(default_factory=dict)
+    closed_loop: bool = False  # a latent plug-in the planner drives (masking rows)
 
     @property
     def module(self) -> str:
@@ -55,7 +56,10 @@ def plugin_specs(config: dict[str, Any], root: Path) -> dict[str, PluginSpec]:
             str(root / where) if where and not Path(where).is_absolute() else where,
             dict(entry.get("args") or {}),
             dict(entry.get("inputs") or {}),
+            bool(entry.get("closed_loop", False)),
         )
+        if specs[name].closed_loop and specs[name].kind != "latent":
+            raise ConfigError(f"config: plugins.{name}.closed_loop needs kind latent (a planner)")
     return specs
 
 

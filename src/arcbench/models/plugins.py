@@ -45,7 +45,9 @@ from arcbench.envs.base import Env
 from arcbench.formats import tables
 from arcbench.infra.errors import ArcbenchError
 from arcbench.models import scorers
+from arcbench.models.normalisation import Normalisation
 from arcbench.models.plugin_specs import PluginSpec
+from arcbench.models.world_model import load_world_model
 
 PLUGIN_SCORER = "plugin"  # the scorer name of a CandidateScorer's scores
 
@@ -75,6 +77,15 @@ class LatentWorldModel(Protocol):
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """Context latents [C, N, *] and model actions [H, C, A] -> the predicted visual and
         proprio latents after the last action, [C, N, *] each."""
+
+
+@runtime_checkable
+class PlanningWorldModel(LatentWorldModel, Protocol):
+    """A LatentWorldModel the CEM planner can drive in the closed loop (config
+    `closed_loop: true`): CEM samples in the model's normalised action units, so it also needs
+    the normalisation that maps them to env actions and back."""
+
+    normalisation: Normalisation
 
 
 @runtime_checkable
@@ -122,6 +133,23 @@ def load_plugin(spec: PluginSpec, inputs: dict[str, str]) -> LatentWorldModel | 
             f"({needs})"
         )
     return plugin
+
+
+def planning_model(inputs: Any, settings: dict[str, Any]) -> PlanningWorldModel:
+    """The model a closed-loop job plans with: the configured plug-in (its declared inputs from
+    the job's `inputs`), or the built-in world model of the encoder and predictor files."""
+    if "plugin" not in settings:
+        return load_world_model(
+            inputs.encoder, inputs.predictor, settings["official"], settings["device"]
+        )
+    spec = PluginSpec(**settings["plugin"])
+    model = load_plugin(spec, {k: inputs[k] for k in spec.inputs})
+    if not isinstance(model, PlanningWorldModel):
+        raise PluginError(
+            f"plug-in '{spec.name}' ({spec.factory}) is configured with closed_loop: true but "
+            f"{type(model).__name__} has no `normalisation` (the planner's action units)"
+        )
+    return model
 
 
 def checked(name: str, scores: Any, expected: int, where: str) -> np.ndarray:

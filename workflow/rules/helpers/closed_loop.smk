@@ -25,6 +25,25 @@ def masking_entries(wildcards):
     ]
 
 
+def planning_plugins():
+    """The plug-in models the CEM planner drives (config `closed_loop: true`)."""
+    return [model for model, spec in PLUGINS.items() if spec.closed_loop]
+
+
+def plugin_masking_entries(wildcards):
+    """Every closed-loop env's episodes under each planning plug-in."""
+    return [
+        {"env": env, "model": model, "episodes": path("episodes", env=env, model=model)}
+        for model in planning_plugins()
+        for env in config["closed_loop"]["envs"]
+    ]
+
+
+def plugin_masking_inputs(wildcards):
+    entries = plugin_masking_entries(wildcards)
+    return [e["episodes"] for e in entries] + leakage_files(entries)
+
+
 def probe_pool(wildcards):
     """The fixed candidates of the first-plan probe: the env's pool families and horizon."""
     envs = config["envs"]

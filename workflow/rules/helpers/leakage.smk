@@ -21,6 +21,7 @@ def leakage_inputs(wildcards):
             score_outputs()
             + variant_outputs()
             + plugin_outputs()
+            + [e["episodes"] for e in plugin_masking_entries(wildcards)]
             + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
             + [e[k] for e in masking_entries(wildcards) for k in ("episodes", "probe")]
@@ -44,4 +45,12 @@ def leakage_inputs(wildcards):
             for e in cadence_entries(wildcards)
             if e["env"] == wildcards.env
         ]
-    return score_outputs([wildcards.model], envs=[wildcards.env])
+    files = score_outputs([wildcards.model], envs=[wildcards.env])
+    if (
+        wildcards.model in planning_plugins()
+        and wildcards.env in config["closed_loop"]["envs"]
+    ):
+        files.append(
+            path("episodes", env=wildcards.env, model=wildcards.model)
+        )  # planned too
+    return files
