@@ -63,7 +63,9 @@ def test_a_scorer_that_reads_held_out_costs_stops_the_tables(
         "    import pyarrow.parquet as pq\n"
         "    pq.read_table(snakemake.input.candidates.replace('candidates.parquet', 'costs.parquet'))\n"
     )
-    script.write_text(text.replace("    env.close()\n", leak + "    env.close()\n"))
+    start = "with job(snakemake) as j:\n"  # the job body's first line: the leak runs in the job
+    assert start in text
+    script.write_text(text.replace(start, start + leak))
     table = work / "results" / "tables" / "maze_mirage.csv"
     table.unlink()
     wf = Workflow(repo=repo, workdir=work, overlay=smoke.overlay)
