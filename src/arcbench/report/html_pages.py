@@ -25,7 +25,7 @@ from arcbench.infra.store import Store, sha256_file
 STYLE = """
 body { font-family: sans-serif; margin: 1.5em; color: #222; }
 table.arc { border-collapse: collapse; font-size: 13px; }
-table.arc th, table.arc td { border: 1px solid #bbb; padding: 3px 6px; text-align: right; }
+table.arc th, table.arc td { border: 1px solid #bbb; padding: 3px 6px; text-align: right; white-space: nowrap; }
 table.arc th { background: #eee; position: sticky; top: 0; }
 table.arc td:first-child, table.arc th:first-child { text-align: left; }
 .caption { max-width: 60em; margin-bottom: 1em; }
