@@ -34,6 +34,11 @@ def test_specs_resolve_paths_and_fingerprint_the_sources(tmp_path: Path) -> None
     assert source_fingerprint(spec) != before  # an edit to the plug-in re-scores it
 
 
+def test_kind_defaults_to_a_latent_world_model() -> None:
+    spec = plugin_specs({"plugins": {"x": {"factory": "m:build"}}}, REPO)["x"]
+    assert spec.kind == "latent" and not spec.closed_loop
+
+
 def test_bad_entries_are_config_errors_naming_the_plugin() -> None:
     with pytest.raises(ConfigError, match=r"plugins.x.factory is 'nocolon'"):
         plugin_specs({"plugins": {"x": {"kind": "scorer", "factory": "nocolon"}}}, REPO)

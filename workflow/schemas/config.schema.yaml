@@ -319,9 +319,9 @@ properties:
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [kind, factory]
+      required: [factory]
       properties:
-        kind: {enum: [latent, scorer], description: "latent: a LatentWorldModel; scorer: a CandidateScorer"}
+        kind: {enum: [latent, scorer], default: latent, description: "latent (default): a LatentWorldModel; scorer: a CandidateScorer"}
         factory: {type: string, pattern: "^[A-Za-z_][A-Za-z0-9_.]*:[A-Za-z_][A-Za-z0-9_]*$"}
         path: {type: string, description: folder prepended to sys.path (relative to the checkout)}
         args: {type: object, description: keyword arguments of the factory}

@@ -51,7 +51,7 @@ def plugin_specs(config: dict[str, Any], root: Path) -> dict[str, PluginSpec]:
         where = entry.get("path")
         specs[name] = PluginSpec(
             name,
-            entry["kind"],
+            entry.get("kind", "latent"),
             entry["factory"],
             str(root / where) if where and not Path(where).is_absolute() else where,
             dict(entry.get("args") or {}),

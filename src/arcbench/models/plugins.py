@@ -4,7 +4,7 @@ A plug-in is named in config by import path and arguments::
 
     plugins:
       mine:
-        kind: latent                   # latent (a LatentWorldModel) or scorer (a CandidateScorer)
+        kind: latent                   # latent (default: a LatentWorldModel) or scorer
         factory: "mypkg.wm:build"      # module:callable, imported from `path` first
         path: plugins                  # folder prepended to sys.path (relative: the checkout's)
         args: {width: 256}             # keyword arguments of the factory
