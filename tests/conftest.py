@@ -95,6 +95,16 @@ class Workflow:
         )
 
 
+def input_sources(tree: dict) -> set[str]:
+    """The download URLs recorded by the jobs that made a lineage tree's direct inputs."""
+    return {
+        src["url"]
+        for node in tree["job"]["inputs"]
+        if node["job"]
+        for src in node["job"].get("sources", [])
+    }
+
+
 def scheduled_jobs(dry_run_stdout: str) -> dict[str, int]:
     """Rule -> job count from the 'Job stats' table of a dry run (empty when nothing to do)."""
     counts: dict[str, int] = {}

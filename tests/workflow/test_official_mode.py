@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import torch
-from conftest import REPO, Workflow
+from conftest import REPO, Workflow, input_sources
 
 from arcbench.models.checkpoint import save_bytes
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
@@ -93,12 +93,7 @@ def test_official_scoring_on_released_layouts(tmp_path: Path) -> None:
     assert meta["model_predictor_sha256"] == pred_sha and meta["model_encoder_sha256"] == enc_sha
     assert table.num_rows == 3 * 32 and table.column("score").null_count == 0
     tree = json.loads(wf.arcbench("prov", target, "--json").stdout)
-    sources = {
-        src["url"]
-        for node in tree["job"]["inputs"]
-        if node["job"]
-        for src in node["job"].get("sources", [])
-    }
+    sources = input_sources(tree)
     assert (upstream / "pt_jepa-wm.pth.tar").as_uri() in sources
 
 

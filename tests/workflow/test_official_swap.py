@@ -15,7 +15,7 @@ from pathlib import Path
 import pandas as pd
 import pyarrow.parquet as pq
 import torch
-from conftest import REPO, Workflow
+from conftest import REPO, Workflow, input_sources
 
 from arcbench.models.checkpoint import load_file, save_bytes
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
@@ -119,10 +119,5 @@ def test_released_backbones_run_tables_3_and_7_through_the_local_rules(tmp_path:
         ).stdout
     )
     assert tree["job"]["rule"] == "train_swap_predictor"
-    sources = {
-        src["url"]
-        for node in tree["job"]["inputs"]
-        if node["job"]
-        for src in node["job"].get("sources", [])
-    }
+    sources = input_sources(tree)
     assert (upstream / "vjepa2_vitg16").as_uri() in sources

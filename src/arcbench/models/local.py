@@ -65,6 +65,43 @@ def predictor_steps(data: dict[str, np.ndarray], settings: dict[str, Any]) -> in
     return settings["epochs"] * max(1, windows // settings["batch"])
 
 
+def training_arrays(data: dict[str, np.ndarray], stats: dict[str, Any]) -> tuple[np.ndarray, ...]:
+    """A dataset's model actions and proprio in the units the model is trained in (its stats)."""
+    norm = Normalisation.from_stats(stats)
+    return norm.actions(data["actions"]).astype(np.float32), norm.proprio(data["proprio"]).astype(
+        np.float32
+    )
+
+
+def fit_predictor(
+    latents: np.ndarray,
+    actions: np.ndarray,
+    proprio: np.ndarray,
+    predictor: torch.nn.Module,
+    config: Any,
+    settings: dict[str, Any],
+    progress: Progress = None,
+) -> tuple[torch.nn.Module, ProprioEncoder]:
+    """Train a built predictor (either family; `config` gives its proprio dims) and a fresh
+    proprio encoder on a dataset's frozen latents and `training_arrays`, with the settings'
+    recipe and budget: the one training call of the local and the encoder-swap predictors."""
+    return train_predictor(
+        latents,
+        proprio,
+        actions,
+        predictor,
+        ProprioEncoder(config.proprio_dim, config.proprio_emb_dim),
+        settings["epochs"],
+        settings["batch"],
+        settings["lr"],
+        settings["seed"],
+        hist=settings["hist"],
+        rollout_steps=settings["rollout_steps"],
+        progress=progress,
+        device=settings["device"],
+    )
+
+
 def train_local_predictor(
     data: dict[str, np.ndarray],
     stats: dict[str, Any],
@@ -78,9 +115,7 @@ def train_local_predictor(
     encoder = DinoVisionTransformer(ViTConfig(**encoder_arch))
     encoder.load_state_dict(encoder_state)
     latents = encode_frames(encoder, data["images"], device=settings["device"])
-    norm = Normalisation.from_stats(stats)
-    actions = norm.actions(data["actions"]).astype(np.float32)
-    proprio = norm.proprio(data["proprio"]).astype(np.float32)
+    actions, proprio = training_arrays(data, stats)
     grid = encoder_arch["img_size"] // encoder_arch["patch_size"]
     config = AdaLNConfig(
         enc_dim=encoder_arch["embed_dim"],
@@ -89,20 +124,8 @@ def train_local_predictor(
         grid=(grid, grid),
         **settings["arch"],
     )
-    predictor, proprio_encoder = train_predictor(
-        latents,
-        proprio,
-        actions,
-        AdaLNPredictor(config),
-        ProprioEncoder(config.proprio_dim, config.proprio_emb_dim),
-        settings["epochs"],
-        settings["batch"],
-        settings["lr"],
-        settings["seed"],
-        hist=settings["hist"],
-        rollout_steps=settings["rollout_steps"],
-        progress=progress,
-        device=settings["device"],
+    predictor, proprio_encoder = fit_predictor(
+        latents, actions, proprio, AdaLNPredictor(config), config, settings, progress
     )
     return {
         "predictor": state_parts(predictor),

@@ -23,11 +23,10 @@ import numpy as np
 import torch
 
 from arcbench.envs.base import Env
-from arcbench.models.local import Progress, state_parts
-from arcbench.models.normalisation import Normalisation
-from arcbench.models.predictor_adaln import ProprioEncoder
+from arcbench.models.backbones import token_grid
+from arcbench.models.local import Progress, fit_predictor, state_parts, training_arrays
 from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
-from arcbench.models.train import encode_frames, train_predictor
+from arcbench.models.train import encode_frames
 from arcbench.models.world_model import load_encoder
 
 
@@ -66,36 +65,23 @@ def train_swap_predictor(
     `encoder_path`; the checkpoint parts in the released DINO-WM layout plus `arch` and
     `stats`. `progress`: callbacks for frames encoded, then optimiser steps."""
     arch = settings["arch"]
+    dims = {k: v for k, v in arch["predictor"].items() if k != "family"}
+    config = DinoWMConfig(**{**dims, "grid": tuple(dims["grid"])})
+    tokens = token_grid(arch["encoder"], arch["image_size"]) ** 2, arch["encoder"]["embed_dim"]
+    if tokens != (config.patches, config.enc_dim):  # checked before the (long) encoding
+        raise ValueError(
+            f"encoder {encoder_path} gives tokens {tokens}, the predictor's arch "
+            f"expects ({config.patches}, {config.enc_dim})"
+        )
     encoder = load_encoder(encoder_path, arch["encoder"])
     images = rendered_frames(env, data["states"], arch["image_size"])
     latents = encoded_frames(
         encoder, images, settings["encode_batch"], settings["device"], progress[0]
     )
     del encoder, images
-    norm = Normalisation.from_stats(stats)
-    actions = norm.actions(data["actions"]).astype(np.float32)
-    proprio = norm.proprio(data["proprio"]).astype(np.float32)
-    dims = {k: v for k, v in arch["predictor"].items() if k != "family"}
-    config = DinoWMConfig(**{**dims, "grid": tuple(dims["grid"])})
-    if latents.shape[-2:] != (config.patches, config.enc_dim):
-        raise ValueError(
-            f"encoder {encoder_path} gives tokens {latents.shape[-2:]}, the predictor's arch "
-            f"expects ({config.patches}, {config.enc_dim})"
-        )
-    predictor, proprio_encoder = train_predictor(
-        latents,
-        proprio,
-        actions,
-        DinoWMPredictor(config),
-        ProprioEncoder(config.proprio_dim, config.proprio_emb_dim),
-        settings["epochs"],
-        settings["batch"],
-        settings["lr"],
-        settings["seed"],
-        hist=settings["hist"],
-        rollout_steps=settings["rollout_steps"],
-        progress=progress[1],
-        device=settings["device"],
+    actions, proprio = training_arrays(data, stats)
+    predictor, proprio_encoder = fit_predictor(
+        latents, actions, proprio, DinoWMPredictor(config), config, settings, progress[1]
     )
     return {
         "predictor": state_parts(predictor.predictor),

@@ -20,7 +20,7 @@ from typing import Any
 
 from arcbench.infra.lineage import format_tree, lineage
 from arcbench.infra.records import Records
-from arcbench.infra.store import Store, sha256_file
+from arcbench.infra.store import Store
 
 STYLE = """
 body { font-family: sans-serif; margin: 1.5em; color: #222; }
@@ -53,22 +53,17 @@ def figure_html(png: bytes, alt: str) -> str:
 
 
 def provenance(store: Store, path: str) -> dict[str, Any]:
-    """The producing job's rule, wildcards, code fingerprint and params, and the lineage text."""
-    records = Records(store)
-    producers = records.producers(sha256_file(path))
-    record = next(
-        (r for _, r in producers if any(o["path"] == path for o in r["outputs"])),
-        producers[0][1] if producers else None,
-    )
-    if record is None:
-        raise FileNotFoundError(f"{path}: no run record in the store {store.root}")
+    """The producing job's rule, wildcards, code fingerprint and params, and the lineage text:
+    the record `lineage` picks for the file (one choice of record, not a second copy of it)."""
+    tree = lineage(store, path)
+    record = Records(store).load(tree["job"]["record"])
     params = {k: v for k, v in record["params"].items() if k != "code"}
     return {
         "rule": record["rule"],
         "wildcards": record["wildcards"],
         "code": record["code"],
         "params": params,
-        "lineage": format_tree(lineage(store, path)),
+        "lineage": format_tree(tree),
     }
 
 
