@@ -3,6 +3,7 @@ JSON writer."""
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -56,6 +57,23 @@ def test_job_context_records_everything(tmp_path: Path, monkeypatch: pytest.Monk
         assert key in record
     assert store.has(record["outputs"][0]["sha256"])
     assert dict(Records(store).latest()) == {rec_sha: record}
+
+
+def test_the_record_names_the_slurm_job_it_ran_in(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("in.txt").write_text("input")
+    with job(_smk(tmp_path)) as j:
+        j.write_bytes("results/out.bin", b"local")
+    monkeypatch.setenv("SLURM_JOB_ID", "4242")
+    with job(_smk(tmp_path)) as j:
+        j.write_bytes("results/out.bin", b"on the cluster")
+    records = Records(Store(tmp_path / "store"))
+    [(_, cluster)] = records.producers(sha256_file("results/out.bin"))
+    assert cluster["host"]["slurm_job"] == "4242" and cluster["host"]["node"]
+    [(_, local)] = records.producers(hashlib.sha256(b"local").hexdigest())
+    assert local["host"]["slurm_job"] is None
 
 
 def test_failed_job_leaves_no_output_and_no_record(

@@ -14,11 +14,10 @@ from test_action_probe import LINEAR, _pool
 from tiny import tiny_model
 
 from arcbench.envs.wall import WallEnv
-from arcbench.infra.errors import ConfigError
 from arcbench.planning.action_probe import ProbeCost, fit_probes, prefix_data
 from arcbench.planning.cem import CEMConfig
 from arcbench.planning.episodes import LatentCost, run_episode
-from arcbench.planning.gap import GapCost, GapSpec, gap_params, mix, run_gap, standardise
+from arcbench.planning.gap import GapCost, GapSpec, mix, run_gap, standardise
 from arcbench.planning.study import episode_anchor
 
 CEM = {"iterations": 2, "samples": 8, "elites": 3, "horizon": 6}
@@ -82,21 +81,3 @@ def test_raw_cem_repeats_the_masking_episode_and_every_iteration_is_recorded(
     assert len(costs[0].spearman) == len(costs[0].agree) == 6 * CEM["iterations"]
     [(*_, probed)], _ = run_gap(model, env, _spec("probe", 1.0), probes, root_seed=0)
     assert probed.states.tobytes() != masking.states.tobytes()  # the probe steers the episode
-
-
-def _config(counts: dict) -> dict:
-    return {"scale": "smoke", "gap": {"k": 1, "planners": {"raw": 0.0, "mix25": 0.25}},
-            "scales": {"smoke": {"gap": {"episodes": counts}}}}  # fmt: skip
-
-
-def test_gap_params_pair_every_planner_with_raw_cem() -> None:
-    study = {"env": "pointmaze", "seeds": [100], "steps": 30, "objective": "official_l2",
-             "planner": CEM}  # fmt: skip
-    params = gap_params(_config({"raw": 2, "mix25": 1}), study, "mix25")
-    assert GapSpec.from_params(params) == GapSpec(
-        env="pointmaze", planner="mix25", weight=0.25, seeds=(100,), episodes=1, k=1, steps=30,
-        objective="official_l2", cem=CEMConfig(**CEM))  # fmt: skip
-    with pytest.raises(ConfigError, match=r"scales.smoke.gap.episodes.*'raw' must run at least"):
-        gap_params(_config({"raw": 1, "mix25": 2}), study, "raw")
-    with pytest.raises(ConfigError, match=r"scales.smoke.gap.episodes.*expected an entry"):
-        gap_params(_config({"raw": 1}), study, "raw")

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import re
-
 import pytest
 
 from arcbench.planning.cem import PlanningError
@@ -26,18 +24,3 @@ def test_episode_seeds_must_be_disjoint_from_the_pools() -> None:
     check_disjoint(spec.env, spec.seeds, {"test": [0, 1]})
     with pytest.raises(PlanningError, match="overlap the 'test' pool's seeds \\[0, 101\\]"):
         check_disjoint(spec.env, spec.seeds, {"test": [0, 101]})
-
-
-def test_study_params_are_per_env_and_a_missing_entry_names_its_key() -> None:
-    from arcbench.infra.config import load_yaml
-    from arcbench.infra.errors import ConfigError
-    from arcbench.planning.study import study_params
-
-    config = load_yaml("config.yaml")
-    config["scale"] = "default"
-    assert study_params(config, "metaworld")["steps"] == 100  # the official mw-reach-wall route
-    assert study_params(config, "pointmaze")["steps"] == 30
-    del config["scales"]["default"]["closed_loop"]["episodes"]["wall"]
-    wanted = "'scales.default.closed_loop.episodes': expected an entry for closed-loop env 'wall'"
-    with pytest.raises(ConfigError, match=re.escape(wanted)):
-        study_params(config, "wall")

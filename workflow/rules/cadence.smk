@@ -18,6 +18,8 @@ rule cadence_episodes:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("closed_loop_episodes.py"),

@@ -18,6 +18,8 @@ rule masking_episodes:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("closed_loop_episodes.py"),
@@ -92,6 +94,8 @@ rule mirage_probe:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("mirage_probe.py"),
@@ -156,6 +160,8 @@ rule planning_diagnosis:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("planning_diagnosis.py"),

@@ -21,8 +21,7 @@ try:
     from arcbench.models.official import official_arch, official_data_stats
     from arcbench.models.plugin_specs import plugin_specs, source_fingerprint
     from arcbench.models.plugin_specs import source_files as plugin_source_files
-    from arcbench.planning.gap import gap_params
-    from arcbench.planning.study import study_params
+    from arcbench.planning.params import gap_params, study_params
     from arcbench.pools.candidates import env_settings as pool_env_settings
     from arcbench.pools.candidates import spec_from_config
     from arcbench.report.sections import PAGES
@@ -36,6 +35,10 @@ if Path(arcbench.__file__).resolve().parent != (REPO / "src" / "arcbench").resol
         f"arcbench is imported from {Path(arcbench.__file__).parent}, not from this checkout's "
         f"{REPO / 'src' / 'arcbench'}; install it editable: `make venv` (or pip install -e {REPO})"
     )
+
+# The torch rules ask for one GPU each when `device` is cuda (the SLURM executor passes
+# --gpus=1; a local run limits them with --resources gpu=N), none on the CPU.
+GPUS = 1 if config.get("device") == "cuda" else 0
 
 # The envs of the encoder-swap and undertraining controls (the paper's Push-T and MetaWorld).
 VARIANT_ENVS = ["pusht", "metaworld"]

@@ -38,6 +38,8 @@ rule gap_episodes:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("gap_episodes.py"),

@@ -19,6 +19,8 @@ rule train_encoder:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["train"],  # the numerics' thread count, whatever --cores
         code=fingerprint("train_encoder.py"),
@@ -41,6 +43,8 @@ rule train_predictor:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["train"],  # the numerics' thread count, whatever --cores
         code=fingerprint("train_predictor.py"),
@@ -72,6 +76,8 @@ rule train_swap_predictor:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["train"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("train_swap_predictor.py"),

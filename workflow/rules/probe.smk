@@ -19,6 +19,8 @@ rule probe_features:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=env_fingerprint("probe_features.py"),

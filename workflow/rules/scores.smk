@@ -20,6 +20,8 @@ rule score:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=score_code,
@@ -62,6 +64,8 @@ rule reproducibility:
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
     params:
         threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
         code=fingerprint("reproducibility.py"),

@@ -1,5 +1,5 @@
 """Facts about the software a job ran on, kept in its run record: package versions, git state,
-the `environment.lock` hash and the time.
+the `environment.lock` hash, the machine and the time.
 
 None of these change what a job computes; they let a reader of a record tell whether two
 results were made by the same code and the same simulators.
@@ -8,6 +8,8 @@ results were made by the same code and the same simulators.
 from __future__ import annotations
 
 import datetime as dt
+import os
+import platform
 import subprocess
 from importlib import metadata
 from pathlib import Path
@@ -72,3 +74,9 @@ def lock_hash(repo: Path = REPO_ROOT) -> str | None:
 def now() -> str:
     """UTC time with milliseconds, as records store it."""
     return dt.datetime.now(dt.UTC).isoformat(timespec="milliseconds")
+
+
+def execution_host() -> dict[str, str | None]:
+    """Where the job ran: the node's name and, under SLURM, the scheduler's job id, so a
+    cluster run's record leads to `sacct -j ID` and the job's SLURM log (None when local)."""
+    return {"node": platform.node(), "slurm_job": os.environ.get("SLURM_JOB_ID")}

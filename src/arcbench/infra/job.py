@@ -19,7 +19,14 @@ from typing import Any, BinaryIO
 
 from arcbench.infra import tracing
 from arcbench.infra.atomicio import atomic_writer
-from arcbench.infra.environment import REPO_ROOT, git_state, lock_hash, now, package_versions
+from arcbench.infra.environment import (
+    REPO_ROOT,
+    execution_host,
+    git_state,
+    lock_hash,
+    now,
+    package_versions,
+)
 from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.logcapture import capture_log
 from arcbench.infra.records import RECORD_SCHEMA, Records
@@ -140,6 +147,7 @@ class Job:
             "packages": package_versions(),
             "environment_lock_sha256": lock_hash(),
             "platform": platform.platform(),
+            "host": execution_host(),
             "threads": self.threads,
             "log": self.log,
             "start": self._start,

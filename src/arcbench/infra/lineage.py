@@ -56,6 +56,7 @@ def _node(records: Records, path: str, sha: str, seen: dict[str, dict[str, Any]]
         },
     }
     job_info["environment_lock_sha256"] = record["environment_lock_sha256"]
+    job_info["host"] = record.get("host")  # records from before it have none
     seen[rec_sha] = job_info
     job_info["inputs"] = [_node(records, i["path"], i["sha256"], seen) for i in record["inputs"]]
     node["job"] = job_info
@@ -80,8 +81,12 @@ def format_tree(tree: dict[str, Any]) -> str:
             return
         git = job_info["git"]
         commit = (git["commit"] or "no-git")[:10] + (" dirty" if git["dirty"] else "")
+        host = job_info.get("host") or {}
+        where = (
+            f" on SLURM job {host['slurm_job']} ({host['node']})" if host.get("slurm_job") else ""
+        )
         lines.append(
-            f"{child_prefix}   <- rule {job_info['rule']} [{wc}] code {str(job_info['code'])[:12]} git {commit}"
+            f"{child_prefix}   <- rule {job_info['rule']} [{wc}] code {str(job_info['code'])[:12]} git {commit}{where}"
         )
         pkgs = " ".join(f"{k}={v}" for k, v in job_info["packages"].items() if v)
         lines.append(f"{child_prefix}      packages: {pkgs}")

@@ -23,7 +23,6 @@ from scipy.stats import spearmanr
 
 from arcbench.envs.base import Env
 from arcbench.formats import tables
-from arcbench.infra.errors import ConfigError
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.action_probe import ProbeCost
 from arcbench.planning.cem import CEMConfig
@@ -92,35 +91,6 @@ class GapSpec:
             episodes=int(params["episodes"]),
             cem=CEMConfig(**params["cem"]),
         )
-
-
-def gap_params(config: dict[str, Any], study: dict[str, Any], planner: str) -> dict[str, Any]:
-    """A planner's spec from the config and the env's masking study (`study_params`): raw CEM
-    must run every episode another planner runs (they are paired with it), else a ConfigError
-    naming the key."""
-    gap, counts = config["gap"], config["scales"][config["scale"]]["gap"]["episodes"]
-    key, raw = f"scales.{config['scale']}.gap.episodes", tables.RAW_PLANNER
-    if set(counts) != set(gap["planners"]) or raw not in counts:
-        raise ConfigError(
-            f"config key '{key}': expected an entry for each planner of gap.planners "
-            f"{sorted(gap['planners'])} (with '{raw}'), got {sorted(counts)}"
-        )
-    if any(n > counts[raw] for n in counts.values()):
-        raise ConfigError(
-            f"config key '{key}': '{raw}' must run at least as many episodes as every other "
-            f"planner (they are paired with its), got {counts}"
-        )
-    return {
-        "env": study["env"],
-        "planner": planner,
-        "weight": float(gap["planners"][planner]),
-        "seeds": study["seeds"],
-        "episodes": counts[planner],
-        "k": gap["k"],
-        "steps": study["steps"],
-        "objective": study["objective"],
-        "cem": study["planner"],
-    }
 
 
 def run_gap(

@@ -18,7 +18,6 @@ import numpy as np
 from arcbench import runtime
 from arcbench.envs.base import Anchor, Env
 from arcbench.formats import arrays, tables
-from arcbench.infra.errors import ConfigError
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig, PlanningError
 from arcbench.planning.episodes import Episode, replay, run_episode
@@ -71,40 +70,6 @@ def check_disjoint(
                 f"{env}: closed-loop episode seeds {list(episode_seeds)} overlap the '{split}' "
                 f"pool's seeds {seeds} (shared {shared}); episodes need a split of their own"
             )
-
-
-def _entry(table: dict[str, Any], key: str, env: str) -> Any:
-    """A per-env config entry; a missing one is a `ConfigError` naming the key."""
-    if env not in table:
-        raise ConfigError(
-            f"config key '{key}': expected an entry for closed-loop env '{env}', "
-            f"got entries for {sorted(table)}"
-        )
-    return table[env]
-
-
-def study_params(config: dict[str, Any], env: str, study: str = "closed_loop") -> dict[str, Any]:
-    """One env's closed-loop study at the configured scale, as the rule's plain params:
-    `closed_loop` (the masking study: a k sweep on the first seed, a confirmation on the
-    others) or `cadence` (the encoder-swap audit: every seed at its `ks`, its own budget).
-    Episode lengths are per env (MetaWorld's official route is 100 env steps, the others 30)
-    and so are episode counts; an env without its entry is a `ConfigError` naming the key."""
-    scale = config["scale"]
-    cl, counts = config["closed_loop"], config["scales"][scale][study]
-    if study == "closed_loop":
-        ks = (counts["sweep_ks"], counts["confirm_ks"])
-    else:  # the cadence audit runs the same ks on every seed
-        ks = (config["cadence"]["ks"], config["cadence"]["ks"])
-    return {
-        "env": env,
-        "seeds": counts["seeds"],
-        "episodes": _entry(counts["episodes"], f"scales.{scale}.{study}.episodes", env),
-        "sweep_ks": ks[0],
-        "confirm_ks": ks[1],
-        "steps": _entry(cl["steps"], "closed_loop.steps", env),
-        "objective": cl["objective"],
-        "planner": counts["planner"],
-    }
 
 
 def episode_anchor(env: Env, root_seed: int, seed: int, episode: int, steps: int) -> Anchor:
