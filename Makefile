@@ -12,11 +12,13 @@ PIP_QUIET := --quiet --disable-pip-version-check --no-input
 venv: $(STAMP)
 
 # System packages the workflow and tests need, as command:package: strace (the leakage audit
-# traces scorer jobs), Chromium and its driver (the report test clicks through the HTML report).
+# traces scorer jobs), Chromium and its driver (the report test clicks through the HTML report),
+# SLURM and munge (the SLURM test runs a one-node cluster on 127.0.0.1, .ci/slurm-cluster.sh).
 # Installed with apt-get when missing and this user can (root, or password-less sudo);
 # otherwise set-up stops here naming the exact command.
 RUN_DEPS := strace:strace
-TEST_DEPS := $(RUN_DEPS) chromium:chromium chromedriver:chromium-driver
+TEST_DEPS := $(RUN_DEPS) chromium:chromium chromedriver:chromium-driver \
+	slurmctld:slurmctld slurmd:slurmd sbatch:slurm-client munged:munge
 define install_missing
 missing=""; for p in $(1); do command -v $${p%%:*} >/dev/null 2>&1 || missing="$$missing $${p#*:}"; done; \
 	if [ -n "$$missing" ]; then \

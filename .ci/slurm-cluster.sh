@@ -101,6 +101,9 @@ start() {
   state=$(realpath -m "$1")
   cpus=${2:-$(nproc)}
   need_tools
+  if [ -e "$CONF" ] && scontrol ping 2>/dev/null | grep -q UP; then
+    die "a slurmctld already answers for $CONF; stop it first ($0 stop ITS_STATE_DIR)"
+  fi
   mkdir -p "$state"
   write_conf "$state" "$cpus"
   start_munge "$state"
@@ -113,12 +116,15 @@ start() {
 stop() {
   local state pid
   state=$(realpath -m "$1")
-  for daemon in slurmd slurmctld munged; do
+  local pids=""
+  for daemon in slurmd slurmctld munged; do  # all at once, then wait for each
     [ -s "$state/$daemon.pid" ] || continue
     pid=$(cat "$state/$daemon.pid")
-    kill "$pid" 2>/dev/null || true
-    for _ in $(seq 1 40); do kill -0 "$pid" 2>/dev/null || break; sleep 0.25; done
+    kill "$pid" 2>/dev/null && pids="$pids $pid"
     rm -f "$state/$daemon.pid"
+  done
+  for pid in $pids; do
+    for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
   done
   if [ -e "$CONF" ] && grep -qF "$MARK (state in $state)" "$CONF"; then rm -f "$CONF"; fi
 }

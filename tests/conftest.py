@@ -218,3 +218,38 @@ def http_server() -> Iterator[LocalServer]:
     finally:
         server.httpd.shutdown()
         server.httpd.server_close()
+
+
+# -- a single-node SLURM cluster on 127.0.0.1 ---------------------------------------------------
+@dataclass
+class SlurmCluster:
+    """The cluster `.ci/slurm-cluster.sh` started: its state folder and job-completion log."""
+
+    state: Path
+
+    def finished(self) -> dict[str, dict[str, str]]:
+        """SLURM job id -> the fields slurmctld logged when the job ended (JobState, times...)."""
+        log = self.state / "jobcomp.txt"
+        jobs = {}
+        for line in log.read_text().splitlines() if log.exists() else []:
+            fields = dict(f.split("=", 1) for f in line.split() if "=" in f)
+            jobs[fields["JobId"]] = fields
+        return jobs
+
+
+@pytest.fixture(scope="session")
+def slurm_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[SlurmCluster]:
+    """slurmctld + slurmd + munged for the session (8 CPUs declared on this machine's cores, so
+    jobs overlap as on a cluster), stopped afterwards. `make test` installs the packages; without
+    root the daemons cannot start, and the SLURM tests are skipped saying so."""
+    if os.geteuid() != 0:
+        pytest.skip("the SLURM tests start slurmd and munged, which need root (CI runs as root)")
+    script = REPO / ".ci" / "slurm-cluster.sh"
+    state = tmp_path_factory.mktemp("slurm")
+    proc = subprocess.run([str(script), "start", str(state), "8"], capture_output=True, text=True)
+    if proc.returncode != 0:
+        pytest.fail(f"{script} start failed:\n{proc.stdout}\n{proc.stderr}")
+    try:
+        yield SlurmCluster(state)
+    finally:
+        subprocess.run([str(script), "stop", str(state)], capture_output=True, text=True)
