@@ -20,11 +20,35 @@ def main() -> int:
     return 0
 
 
+# The ratio each benchmark must reach (ours / its raw limit), by name or name prefix; rows not
+# named here are measurements to read, not goals (speed-ups, batching, overhead in %).
+GOALS = {
+    "true-cost execution": 0.8,
+    "store put": 0.8,
+    "scoring (batched)": 0.9,
+    "scoring (batched) vs compute bound": 0.5,
+    "planner (CEM) unrolls": 0.9,
+}
+
+
+def goal_of(name: str) -> float | None:
+    """The goal of a benchmark: its own entry, else the longest prefix that names it."""
+    keys = [k for k in GOALS if name == k or name.startswith(k + ":") or name.startswith(k + " (")]
+    return GOALS[max(keys, key=len)] if keys else None
+
+
 def print_rows(rows: list[tuple[str, str, float, float, str]]) -> None:
-    """One table: each benchmark's rate, the limit it is measured against, and their ratio."""
-    print(f"{'benchmark':<38} {'ours':>14} {'raw limit':>14} {'ratio':>7}  unit")
+    """One table: each benchmark's rate, the limit it is measured against, their ratio, and
+    the ratio's goal with whether this run met it."""
+    print(f"{'benchmark':<38} {'ours':>14} {'raw limit':>14} {'ratio':>7} {'goal':>6}       unit")
     for name, unit, ours, raw, note in rows:
-        print(f"{name:<38} {ours:>14.1f} {raw:>14.1f} {ours / raw:>7.3f}  {unit} {note}")
+        goal = goal_of(name)
+        ratio = ours / raw
+        verdict = "" if goal is None else ("met " if ratio >= goal else "MISS")
+        shown = "" if goal is None else f">={goal:.1f}"
+        print(
+            f"{name:<38} {ours:>14.1f} {raw:>14.1f} {ratio:>7.3f} {shown:>6} {verdict:<4}  {unit} {note}"
+        )
 
 
 if __name__ == "__main__":

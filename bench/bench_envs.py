@@ -1,6 +1,7 @@
 """True-cost execution throughput per env (env steps/s) against the raw simulator step loop of
 the same model in the same run: `mujoco.rollout` / `mj_step` for PointMaze, the numpy step for
-Wall, `space.step` with the PD update for Push-T, MetaWorld's own `step`.
+Wall, `space.step` with the PD update for Push-T, MetaWorld's own `step`, and for the grids the
+step loop plus scipy's breadth-first search from every goal (the true cost is a geodesic).
 """
 
 from __future__ import annotations
@@ -10,9 +11,11 @@ import time
 import warnings
 
 import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 
 from arcbench import runtime
+from arcbench.envs.mazes import clear_search_caches as bfs_graph_cache_clear
 from arcbench.envs.registry import env_factory, make_env
 from arcbench.infra.config import load_yaml
 from arcbench.pools.candidates import PoolSpec, make_pool
@@ -30,6 +33,7 @@ def _ours(env_name: str) -> float:
     anchors, cands = (pq.read_table(io.BytesIO(b)) for b in make_pool(spec, 0, SETTINGS))
     factory = env_factory(env_name, SETTINGS)
     factory(0)  # construction is not execution
+    bfs_graph_cache_clear()  # the pool's sampling searched these goals: time them cold
     start = time.perf_counter()
     execute_pool(factory, anchors, cands, tau=0.0)
     return cands.num_rows * horizon / (time.perf_counter() - start)
@@ -49,17 +53,15 @@ def _raw(env_name: str) -> float:
         start = time.perf_counter()
         rollout.rollout(env.model, mujoco.MjData(env.model), state, control)
         return n * steps / (time.perf_counter() - start)
-    if env_name in ("wall", "umaze", "fourrooms"):
+    if env_name == "wall":
         n, steps = 768, 30
         states = np.stack([env.sample_anchor(rng, "test").start for _ in range(n)])
-        actions = (
-            rng.normal(0, 0.5, size=(n, steps, 2))
-            if env_name == "wall"
-            else np.tile([0.0, 1.0], (n, steps, 1))
-        )
+        actions = rng.normal(0, 0.5, size=(n, steps, 2))
         start = time.perf_counter()
         env.rollout(states, actions)
         return n * steps / (time.perf_counter() - start)
+    if env_name in ("umaze", "fourrooms"):
+        return _raw_grid(env, rng)
     if env_name == "pusht":
         import pymunk
 
@@ -92,14 +94,47 @@ def _raw(env_name: str) -> float:
     raise ValueError(env_name)
 
 
+def _raw_grid(env, rng: np.random.Generator) -> float:
+    """The least a grid's true costs take: the bare step loop over the pool's candidates, one
+    breadth-first search per goal done by scipy directly (the layout's graph built once), the
+    gather of each terminal's distance and the costs written as parquet. A grid step is a few
+    array ops, so here the output table is no longer negligible beside the steps."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import shortest_path
+
+    families = load_yaml("config.yaml")["envs"]["families"][env.name]
+    n_anchors, per_anchor, steps = ANCHORS[env.name], sum(families.values()), 30
+    anchors = [env.sample_anchor(rng, "test") for _ in range(n_anchors)]
+    states = np.repeat(np.stack([a.start for a in anchors]), per_anchor, axis=0)
+    actions = np.tile([0.0, 1.0], (len(states), steps, 1))
+    free = env.free
+    start = time.perf_counter()
+    node = np.cumsum(free.ravel()).reshape(free.shape) - 1
+    right, down = free[:, :-1] & free[:, 1:], free[:-1] & free[1:]
+    rows = np.concatenate([node[:, :-1][right], node[:-1][down]])
+    cols = np.concatenate([node[:, 1:][right], node[1:][down]])
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(free.sum(),) * 2).tocsr()
+    goals = [node[int(a.goal[0]), int(a.goal[1])] for a in anchors]
+    moves = shortest_path(graph, directed=False, unweighted=True, indices=goals)
+    terminal = env.rollout(states, actions)[:, -1].astype(int)
+    cost = moves[np.repeat(np.arange(n_anchors), per_anchor), node[terminal[:, 0], terminal[:, 1]]]
+    table = pa.table({"terminal": pa.array(list(terminal.astype(float))), "true_cost": cost})
+    pq.write_table(table, io.BytesIO(), compression="zstd")
+    return len(states) * steps / (time.perf_counter() - start)
+
+
+# The numpy envs' pools execute in milliseconds, where one timing is noise (the raw Wall loop
+# measured 0.46-0.79 M steps/s run to run): both sides take the best of several, interleaved.
+REPEATS = {"wall": 9, "umaze": 9, "fourrooms": 9}
+
+
 def run() -> list[tuple[str, str, float, float, str]]:
     rows = []
     for env_name in ANCHORS:
-        raw, ours = _raw(env_name), _ours(env_name)
+        pairs = [(_raw(env_name), _ours(env_name)) for _ in range(REPEATS.get(env_name, 1))]
+        raw, ours = max(p[0] for p in pairs), max(p[1] for p in pairs)
         note = "vs raw step loop"
         if env_name in ("umaze", "fourrooms"):
-            # The grid step is a few array ops; the true cost is a breadth-first search per
-            # goal (the geodesic the topology audit needs), which the bare step loop skips.
-            note += " (ours adds the BFS geodesic per goal)"
+            note += " + scipy's BFS per goal + the costs' parquet"
         rows.append((f"true-cost execution: {env_name}", "env steps/s", ours, raw, note))
     return rows

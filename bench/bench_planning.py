@@ -51,7 +51,7 @@ def run() -> list[tuple[str, str, float, float, str]]:
     per_plan = time.perf_counter() - start
     return [
         *batching_rows(),
-        ("planner (CEM) unrolls", "unrolls/s", ours, raw, "vs raw predictor unroll (goal >= 0.9)"),
+        ("planner (CEM) unrolls", "unrolls/s", ours, raw, "vs raw predictor unroll"),
         (
             "planner overhead within a plan",
             "%",

@@ -126,7 +126,7 @@ def _rows(
             "candidates/s",
             ours,
             raw,
-            "vs raw batched predictor unroll (goal >= 0.9)",
+            "vs raw batched predictor unroll",
         ),
         (
             "scoring (batched) vs compute bound",

@@ -177,7 +177,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="store root (default: $ARCBENCH_STORE, config.yaml `store:`, .arcbench/store)",
     )
     sub = parser.add_subparsers(dest="command", required=True)
-    for add in (_store_commands, _prov_command, _lock_commands, _audit_command, _replay_command):
+    for add in (
+        _store_commands,
+        _prov_command,
+        _lock_commands,
+        _audit_command,
+        _replay_command,
+        _estimate_command,
+    ):
         add(sub)
     return parser
 
@@ -266,6 +273,48 @@ def _replay_command(sub: Any) -> None:
     rep.add_argument("--results", default="results", help="the workflow's results folder")
     rep.add_argument("--config", default="config.yaml", help="for the simulator settings")
     rep.set_defaults(func=cmd_replay)
+
+
+def cmd_estimate(args: argparse.Namespace) -> int:
+    from arcbench.infra.records import Records
+    from arcbench.scale_estimate import estimate, measured_jobs
+
+    scales = yaml.safe_load(Path(args.config).read_text())["scales"]
+    for name in (args.measured, args.scale):
+        if name not in scales:
+            raise ArcbenchError(
+                f"{args.config}: key 'scales': expected a scale named '{name}', got {sorted(scales)}"
+            )
+    jobs = measured_jobs(Records(_store(args)), Path("."))
+    if not jobs:
+        raise ArcbenchError(f"{_store(args).root}: no run records to estimate from (run first)")
+    rows = estimate(jobs, scales[args.measured], scales[args.scale])
+    print(
+        f"{'rule':<28} {'jobs':>4} {args.measured + ' s':>11} {'x':>7} {args.scale + ' s':>11}"
+        f" {'max_rss MB':>10}"
+    )
+    for r in sorted(rows, key=lambda r: -r.estimated_s):
+        rss = f"{r.max_rss_mb:>10.0f}" if r.max_rss_mb is not None else f"{'-':>10}"
+        print(
+            f"{r.rule:<28} {r.jobs:>4} {r.measured_s:>11.1f} {r.ratio:>7.1f}"
+            f" {r.estimated_s:>11.1f} {rss}"
+        )
+    measured, estimated = sum(r.measured_s for r in rows), sum(r.estimated_s for r in rows)
+    print(
+        f"{'all, one job at a time':<28} {len(jobs):>4} {measured:>11.1f} "
+        f"{estimated / measured:>7.1f} {estimated:>11.1f}"
+    )
+    return 0
+
+
+def _estimate_command(sub: Any) -> None:
+    est = sub.add_parser(
+        "estimate", help="each rule's time at another scale, from this run's records"
+    )
+    est.add_argument("--scale", default="paper", help="the scale to estimate")
+    est.add_argument("--measured", default="default", help="the scale the records ran at")
+    est.add_argument("--config", default="config.yaml", help="for the scales' counts")
+    est.set_defaults(func=cmd_estimate)
 
 
 def main(argv: list[str] | None = None) -> int:

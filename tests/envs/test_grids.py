@@ -90,6 +90,18 @@ def _bfs(free: np.ndarray, source: tuple[int, int]) -> dict[tuple[int, int], int
     return seen
 
 
+def test_bfs_distances_match_a_queue_search_on_random_layouts() -> None:
+    """Random layouts have walled-off pockets (unreachable cells) and goals on walls."""
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        free = rng.random((int(rng.integers(2, 12)), int(rng.integers(2, 12)))) < 0.65
+        goal = (int(rng.integers(free.shape[0])), int(rng.integers(free.shape[1])))
+        expected = np.full(free.shape, UNREACHABLE, dtype=np.int64)
+        for cell, moves in (_bfs(free, goal) if free[goal] else {}).items():
+            expected[cell] = moves
+        np.testing.assert_array_equal(bfs_distances(free, goal), expected)
+
+
 def _crosses(free: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
     """Sampled at 1/100 of the segment between the cell centres."""
     points = a + 0.5 + np.linspace(0, 1, 101)[:, None] * (b - a)

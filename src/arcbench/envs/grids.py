@@ -24,7 +24,7 @@ import numpy as np
 
 from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env
-from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
+from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances_many, four_rooms, parse_layout
 from arcbench.envs.registry import WALL_STRADDLING, topology_protocol
 
 MOVES = np.array(
@@ -116,10 +116,17 @@ class GridEnv(Env):
         return bool(np.linalg.norm(cells - goal, axis=1).min() >= np.linalg.norm(start - goal))
 
     def distances(self, goal: Iterable[float]) -> np.ndarray:
-        key = tuple(int(v) for v in goal)
-        if key not in self._dist_cache:
-            self._dist_cache[key] = bfs_distances(self.free, key)
-        return self._dist_cache[key]
+        return self._search([goal])[0]
+
+    def _search(self, goals: Iterable[Iterable[float]]) -> list[np.ndarray]:
+        """Breadth-first distances to each goal: the ones not yet cached in one search call."""
+        keys = [tuple(int(v) for v in goal) for goal in goals]
+        missing = list(dict.fromkeys(k for k in keys if k not in self._dist_cache))
+        if missing:
+            self._dist_cache.update(
+                zip(missing, bfs_distances_many(self.free, missing), strict=True)
+            )
+        return [self._dist_cache[k] for k in keys]
 
     def rollout(self, start_states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """Actions are unit moves (drow, dcol) in env units; blocked moves stay put."""
@@ -154,11 +161,12 @@ class GridEnv(Env):
         return states[:, :2].copy()
 
     def true_cost(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
-        """Breadth-first moves from each terminal sub-cell to its goal sub-cell."""
-        costs = np.empty(len(terminal))
-        for i, (term, g) in enumerate(zip(terminal, goal, strict=True)):
-            costs[i] = self.distances(g)[int(term[0]), int(term[1])]
-        return costs
+        """Breadth-first moves from each terminal sub-cell to its goal sub-cell: one search per
+        distinct goal (all in one call), then one gather over every candidate."""
+        cells = terminal.astype(int)
+        unique, which = np.unique(goal.astype(int), axis=0, return_inverse=True)
+        table = np.stack(self._search(unique))
+        return table[which.ravel(), cells[:, 0], cells[:, 1]].astype(float)
 
     def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """Reaching the goal's coarse cell."""

@@ -6,9 +6,14 @@ separated by a backslash, and in PointMaze the row index is world x and the colu
 
 from __future__ import annotations
 
+import functools
 import os
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import shortest_path
 
 UNREACHABLE = np.iinfo(np.int64).max
 
@@ -44,21 +49,48 @@ def four_rooms(seed: int) -> np.ndarray:
 
 
 def bfs_distances(free: np.ndarray, goal: tuple[int, int]) -> np.ndarray:
-    """Moves from every cell to `goal` over 4-connected free cells (UNREACHABLE elsewhere).
+    """Moves from every cell to `goal` over 4-connected free cells (UNREACHABLE elsewhere)."""
+    return bfs_distances_many(free, [goal])[0]
 
-    Level-synchronous BFS on whole arrays: one numpy dilation per distance level.
+
+def bfs_distances_many(free: np.ndarray, goals: Sequence[tuple[int, int]]) -> np.ndarray:
+    """`bfs_distances` for each goal, stacked (goals x rows x cols).
+
+    Breadth-first searches in compiled code (scipy's csgraph, unit weights) over the free
+    cells' graph, which is built once per layout; all goals go in one call, because on a
+    small layout scipy's per-call checks cost more than the search itself (and a level-by-level
+    numpy search cost a whole-array pass per distance level).
     """
-    dist = np.full(free.shape, UNREACHABLE, dtype=np.int64)
-    frontier = np.zeros(free.shape, dtype=bool)
-    frontier[goal] = free[goal]
-    level = 0
-    while frontier.any():
-        dist[frontier] = level
-        grown = np.zeros_like(frontier)
-        grown[1:] |= frontier[:-1]
-        grown[:-1] |= frontier[1:]
-        grown[:, 1:] |= frontier[:, :-1]
-        grown[:, :-1] |= frontier[:, 1:]
-        frontier = grown & free & (dist == UNREACHABLE)
-        level += 1
+    dist = np.full((len(goals), *free.shape), UNREACHABLE, dtype=np.int64)
+    sources = [i for i, goal in enumerate(goals) if free[goal]]
+    if not sources:
+        return dist
+    graph, index = _free_graph(free.shape, free.tobytes())
+    nodes = [index[goals[i]] for i in sources]
+    moves = shortest_path(graph, directed=True, unweighted=True, indices=nodes)
+    cells, flat = np.flatnonzero(free.ravel()), dist.reshape(len(goals), -1)
+    for i, row in zip(sources, moves, strict=True):
+        reached = np.isfinite(row)
+        flat[i, cells[reached]] = row[reached].astype(np.int64)
     return dist
+
+
+@functools.lru_cache(maxsize=64)
+def _free_graph(shape: tuple[int, int], packed: bytes) -> tuple[Any, np.ndarray]:
+    """The 4-neighbour graph of a layout's free cells (CSR, both directions of every edge, so
+    the search needs no symmetrising pass) and each cell's node index."""
+    free = np.frombuffer(packed, dtype=bool).reshape(shape)
+    index = np.full(shape, -1, dtype=np.int64)
+    index[free] = np.arange(int(free.sum()))
+    down, right = free[:-1] & free[1:], free[:, :-1] & free[:, 1:]
+    a = np.concatenate([index[:-1][down], index[:, :-1][right]])
+    b = np.concatenate([index[1:][down], index[:, 1:][right]])
+    n = int(free.sum())
+    rows, cols = np.concatenate([a, b]), np.concatenate([b, a])
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n)).tocsr()
+    return graph, index
+
+
+def clear_search_caches() -> None:
+    """Forget the layouts' graphs, so that a benchmark times its searches cold."""
+    _free_graph.cache_clear()

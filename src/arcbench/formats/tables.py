@@ -190,9 +190,9 @@ def to_bytes(
     for field in schema:
         values = columns[field.name]
         if pa.types.is_list(field.type):
-            dtype = np.int64 if pa.types.is_integer(field.type.value_type) else np.float64
-            values = [np.asarray(v, dtype=dtype).ravel().tolist() for v in values]
-        arrays.append(pa.array(values, type=field.type))
+            arrays.append(_list_array(values, field.type))
+        else:
+            arrays.append(pa.array(values, type=field.type))
     table = pa.Table.from_arrays(arrays, schema=schema)
     check_finite(table, f"{kind} table being written", FINITE.get(kind, ()))
     table = table.sort_by([(k, "ascending") for k in SORT_KEYS[kind]])
@@ -201,6 +201,18 @@ def to_bytes(
     sink = io.BytesIO()
     pq.write_table(table, sink, compression="zstd", write_statistics=False, store_schema=True)
     return sink.getvalue()
+
+
+def _list_array(values: Sequence | np.ndarray, list_type: pa.DataType) -> pa.Array:
+    """A list column from rows of values. Equal-length rows given as one array become the
+    column's offsets and flat values directly (no Python list per row: a paper-scale pool has
+    ~10^5 rows); ragged rows go through Python lists. Both give the same Arrow array."""
+    dtype = np.int64 if pa.types.is_integer(list_type.value_type) else np.float64
+    if isinstance(values, np.ndarray) and values.ndim >= 2:
+        flat = values.reshape(len(values), -1).astype(dtype)
+        offsets = np.arange(len(flat) + 1, dtype=np.int32) * flat.shape[1]
+        return pa.ListArray.from_arrays(offsets, flat.ravel(), type=list_type)
+    return pa.array([np.asarray(v, dtype=dtype).ravel().tolist() for v in values], type=list_type)
 
 
 def read(kind: str, path: str | Path) -> pa.Table:

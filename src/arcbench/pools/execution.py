@@ -21,12 +21,14 @@ def execute_pool(
     candidates: pa.Table,
     tau: float,
     progress: Callable[[int], None] | None = None,
-    chunk: int = 512,
+    chunk: int = 8192,
 ) -> bytes:
     """Execute every candidate from its anchor's start and compare the terminal to the goal.
 
     Candidates of anchors that share an env (one pool seed) are executed in chunks of `chunk`
     rows: batch-first simulators vectorise over a chunk, and progress is reported per chunk.
+    The numpy simulators pay a fixed cost per step and call, so the chunk is large (8192 rows
+    of 31 states are a few MB): Wall ran at 0.55x its step loop in chunks of 512.
     """
     horizon = int(candidates.schema.metadata[b"horizon"])
     action_dim = int(candidates.schema.metadata[b"action_dim"])
@@ -52,14 +54,17 @@ def execute_pool(
             success[idx] = env.success(terminal[idx], goals[rows[idx]])
             if progress is not None:
                 progress(len(idx))
-    spread = {a: np.ptp(cost[cand_anchor == a]) for a in np.unique(cand_anchor)}
-    useful = np.array([spread[a] > tau for a in cand_anchor])
+    ids, which = np.unique(cand_anchor, return_inverse=True)
+    high, low = np.full(len(ids), -np.inf), np.full(len(ids), np.inf)
+    np.maximum.at(high, which, cost)
+    np.minimum.at(low, which, cost)
+    useful = (high - low)[which] > tau  # an anchor is useful when its costs spread past tau
     return tables.to_bytes(
         "costs",
         {
             "anchor_id": cand_anchor,
             "cand_id": candidates.column("cand_id").to_numpy(),
-            "terminal": list(terminal),
+            "terminal": terminal,
             "true_cost": cost,
             "success": success,
             "useful": useful,

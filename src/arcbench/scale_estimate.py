@@ -1,0 +1,186 @@
+"""How long each rule takes at another scale, estimated from a finished run at this one.
+
+A job's time grows with the counts its work is made of (anchors x pool seeds for a pool or a
+score table, episodes for the closed loop, steps or epochs x dataset size for training), and
+those counts are per scale in the config. So a run at `default` predicts `paper` per job:
+measured seconds x (the job's units at the target scale / its units at the measured scale).
+Rules whose work does not grow (tables, figures, audits over summaries) keep their time.
+
+Times come from the run records (every job has one: its body's start and end), peak memory
+from the `benchmark:` files where a rule has one. The estimate is linear by construction: it
+ignores caches, memory pressure and fixed per-job costs that do not grow with the counts.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+from arcbench.infra.records import Records
+
+Counts = dict[str, Any]
+Units = Callable[[Counts, dict[str, str]], float]
+
+
+def _pool(counts: Counts, env: str, split: str) -> float:
+    pool = counts["pools"][env][split]
+    return float(pool["anchors"] * len(pool["seeds"]))
+
+
+def _data(counts: Counts, env: str) -> float:
+    data = counts["datasets"][env]
+    return float(data["trajectories"] * data["length"])
+
+
+def _masking(counts: Counts, env: str) -> float:
+    cl = counts["closed_loop"]
+    plans = len(cl["sweep_ks"]) + (len(cl["seeds"]) - 1) * len(cl["confirm_ks"])
+    return float(cl["episodes"][env] * plans)
+
+
+def _all_pools(counts: Counts, envs: list[str], splits: list[str]) -> float:
+    return sum(_pool(counts, e, s) for e in envs for s in splits if s in counts["pools"][e])
+
+
+# What each rule's work is made of, per job (its wildcards). A rule not named here does fixed
+# work (a ratio of 1).
+UNITS: dict[str, Units] = {
+    "dataset": lambda c, w: _data(c, w["env"]),
+    "candidate_pool": lambda c, w: _pool(c, w["env"], w["split"]),
+    "candidate_costs": lambda c, w: _pool(c, w["env"], w["split"]),
+    "probe_features": lambda c, w: _pool(c, w["env"], w["split"]),
+    "score": lambda c, w: _pool(c, w["env"], w["split"]),
+    "score_plugin": lambda c, w: _pool(c, w["env"], w["split"]),
+    "gap_probe": lambda c, w: _pool(c, w["env"], "train"),
+    "probe_select": lambda c, w: _all_pools(c, [w["env"]], ["train", "val"]),
+    "probe_evaluate": lambda c, w: _all_pools(c, [w["env"]], ["train", "val", "test"]),
+    "train_encoder": lambda c, w: float(c["training"]["encoder_steps"]),
+    "train_predictor": lambda c, w: c["training"]["predictor_epochs"] * _data(c, w["env"]),
+    "train_predictor_epochs": lambda c, w: float(w["epochs"]) * _data(c, w["env"]),
+    "train_swap_predictor": lambda c, w: c["training"]["predictor_epochs"] * _data(c, w["env"]),
+    "masking_episodes": lambda c, w: _masking(c, w["env"]),
+    "mirage_probe": lambda c, w: float(
+        c["closed_loop"]["episodes"][w["env"]] * len(c["closed_loop"]["seeds"])
+    ),
+    "planning_diagnosis": lambda c, w: float(
+        c["closed_loop"]["diagnosis"]["episodes"] * len(c["closed_loop"]["seeds"])
+    ),
+    "cadence_episodes": lambda c, w: float(
+        c["cadence"]["episodes"][w["env"]] * len(c["cadence"]["seeds"])
+    ),
+    "gap_episodes": lambda c, w: float(
+        c["gap"]["episodes"][w["planner"]] * len(c["closed_loop"]["seeds"])
+    ),
+}
+
+
+@dataclass(frozen=True)
+class Job:
+    """One finished job of the measured run."""
+
+    rule: str
+    wildcards: dict[str, str]
+    seconds: float
+    max_rss_mb: float | None
+
+
+@dataclass(frozen=True)
+class RuleEstimate:
+    """A rule's measured total and its estimate at the target scale."""
+
+    rule: str
+    jobs: int
+    measured_s: float
+    estimated_s: float
+    max_rss_mb: float | None
+
+    @property
+    def ratio(self) -> float:
+        return self.estimated_s / self.measured_s if self.measured_s else 1.0
+
+
+def _seconds(record: dict[str, Any]) -> float:
+    start, end = (datetime.fromisoformat(record[k]) for k in ("start", "end"))
+    return (end - start).total_seconds()
+
+
+def _peak_memory(workdir: Path, rule: str, wildcards: dict[str, str]) -> float | None:
+    """max_rss (MB) of the job's benchmark file: `benchmarks/<rule>/` then its wildcard values
+    as path parts (`ep<N>` for an epoch count, `all` for a job without wildcards)."""
+    folder = workdir / "benchmarks" / rule
+    wanted = set(wildcards.values()) or {"all"}
+    for tsv in sorted(folder.rglob("*.tsv")) if folder.is_dir() else []:
+        parts = [p.removesuffix(".tsv") for p in tsv.relative_to(folder).parts]
+        if {p[2:] if p.startswith("ep") and p[2:].isdigit() else p for p in parts} == wanted:
+            with open(tsv) as handle:
+                rows = list(csv.DictReader(handle, delimiter="\t"))
+            return max(float(r["max_rss"]) for r in rows) if rows else None
+    return None
+
+
+def measured_jobs(records: Records, workdir: Path) -> list[Job]:
+    """The latest record of every job in the store, with its benchmark's peak memory."""
+    jobs = []
+    for pointer in sorted(records.runs_dir.glob("*/*.json")):
+        record = records.load(json.loads(pointer.read_text())["record"])
+        wildcards = {k: str(v) for k, v in record["wildcards"].items()}
+        jobs.append(
+            Job(
+                record["rule"],
+                wildcards,
+                _seconds(record),
+                _peak_memory(workdir, record["rule"], wildcards),
+            )
+        )
+    return jobs
+
+
+def estimate(jobs: list[Job], measured: Counts, target: Counts) -> list[RuleEstimate]:
+    """Per rule: the measured seconds scaled job by job to the target counts. The undertraining
+    sweep's predictors (one job per epoch count, a list that differs per scale) are scaled by
+    their per-epoch time and summed over the target's epoch counts."""
+    by_rule: dict[str, list[Job]] = {}
+    for job in jobs:
+        by_rule.setdefault(job.rule, []).append(job)
+    out = []
+    for rule, rule_jobs in sorted(by_rule.items()):
+        units = UNITS.get(rule)
+        if rule == "train_predictor_epochs":
+            estimated = _sweep_estimate(rule_jobs, measured, target)
+        elif units is None:
+            estimated = sum(j.seconds for j in rule_jobs)
+        else:
+            estimated = sum(
+                j.seconds * units(target, j.wildcards) / units(measured, j.wildcards)
+                for j in rule_jobs
+            )
+        memory = [j.max_rss_mb for j in rule_jobs if j.max_rss_mb is not None]
+        out.append(
+            RuleEstimate(
+                rule,
+                len(rule_jobs),
+                sum(j.seconds for j in rule_jobs),
+                estimated,
+                max(memory) if memory else None,
+            )
+        )
+    return out
+
+
+def _sweep_estimate(jobs: list[Job], measured: Counts, target: Counts) -> float:
+    units = UNITS["train_predictor_epochs"]
+    per_unit: dict[tuple[str, str], list[float]] = {}
+    for j in jobs:
+        key = (j.wildcards["env"], j.wildcards["variant"])
+        per_unit.setdefault(key, []).append(j.seconds / units(measured, j.wildcards))
+    epochs = target["training"]["undertraining_epochs"]
+    return sum(
+        sum(rates) / len(rates) * units(target, {"env": env, "epochs": str(e)})
+        for (env, _), rates in per_unit.items()
+        for e in epochs
+    )
