@@ -60,12 +60,13 @@ def rope_frequencies(dim: int) -> torch.Tensor:
 
 def rope_tables(
     positions: torch.Tensor, head_dim: int, dtype: torch.dtype
-) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-    """cos, signed sin [L, head_dim] and the partner permutation used by `rope_3d`, built once
-    per predictor call (every block and head shares them).
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """cos and signed sin [L, head_dim] used by `rope_3d`, built once per predictor call (every
+    block and head shares them).
 
     The first 3 * d dims (d = head_dim // 3 rounded down to even) rotate by frame, row and
-    column; the rest pass through (cos 1, sin 0).
+    column; the rest pass through (cos 1, sin 0). The partner of each element is the other of
+    its pair (`pair_partner`).
     """
     d = (head_dim // 3) // 2 * 2
     freqs = rope_frequencies(d).to(positions.device)
@@ -75,18 +76,29 @@ def rope_tables(
     cos = torch.ones(len(positions), head_dim, device=positions.device)
     sin = torch.zeros(len(positions), head_dim, device=positions.device)
     cos[:, : 3 * d], sin[:, : 3 * d] = angle.cos(), angle.sin()
-    # partner[2j] = -x[2j+1], partner[2j+1] = x[2j]: swap each pair, fold the sign into sin
-    perm = torch.arange(head_dim, device=positions.device)
-    perm[: 3 * d] = perm[: 3 * d].reshape(-1, 2).flip(-1).reshape(-1)
+    # partner[2j] = -x[2j+1], partner[2j+1] = x[2j]: the pairs swap, the sign is folded into sin
     sign = torch.ones(head_dim, device=positions.device)
     sign[0 : 3 * d : 2] = -1.0
-    return cos.to(dtype), (sin * sign).to(dtype), perm
+    return cos.to(dtype), (sin * sign).to(dtype)
+
+
+def pair_partner(x: torch.Tensor) -> torch.Tensor:
+    """`x` with the two elements of every pair of its last dim swapped (x[2j+1], x[2j]).
+
+    Two strided slices stacked, not an index gather: on the predictor's q/k ([32, 128, 2, 4,
+    20]) the gather `x[..., perm]` took 6.0 ms and this 1.2 ms, about 12% of a score job. The
+    pass-through dims are swapped too; their sin is 0, so they add nothing (an odd last dim,
+    as the official predictor's 25, is its own partner).
+    """
+    if x.shape[-1] % 2:
+        return torch.cat((pair_partner(x[..., :-1]), x[..., -1:]), dim=-1)
+    return torch.stack((x[..., 1::2], x[..., 0::2]), dim=-1).flatten(-2)
 
 
 def rope_3d(
     x: torch.Tensor,
     positions: torch.Tensor,
-    tables: tuple[torch.Tensor, torch.Tensor, torch.Tensor] | None = None,
+    tables: tuple[torch.Tensor, torch.Tensor] | None = None,
 ) -> torch.Tensor:
     """The reference's 3-D RoPE on `x` [B, H, L, head_dim]; `positions` [L, 3] integer
     (frame, row, col), frames counted from the start of the window.
@@ -95,8 +107,8 @@ def rope_3d(
     tiled, not repeated per pair) and its interleaved partner (-x[2j+1] for 2j, x[2j] for
     2j+1): out = x cos + partner sin. A textbook RoPE does not match.
     """
-    cos, sin, perm = tables if tables is not None else rope_tables(positions, x.shape[-1], x.dtype)
-    return x * cos + x[..., perm] * sin
+    cos, sin = tables if tables is not None else rope_tables(positions, x.shape[-1], x.dtype)
+    return x * cos + pair_partner(x) * sin
 
 
 def token_positions(
@@ -128,7 +140,7 @@ class RoPEAttention(nn.Module):
         self,
         x: torch.Tensor,
         frames: int,
-        rope: tuple[torch.Tensor, torch.Tensor, torch.Tensor],
+        rope: tuple[torch.Tensor, torch.Tensor],
         last_only: bool = False,
     ) -> torch.Tensor:
         """x [B, T*N, C] -> [B, T*N, C] (or the last frame's N rows with `last_only`).
@@ -139,8 +151,8 @@ class RoPEAttention(nn.Module):
         (gathering the partners of a transposed q/k is several times slower)."""
         b, n, c = x.shape
         qkv = self.qkv(x).reshape(b, n, 3, self.heads, c // self.heads)
-        cos, sin, perm = rope
-        qk = rope_3d(qkv[:, :, :2], None, (cos[:, None, None], sin[:, None, None], perm))
+        cos, sin = rope
+        qk = rope_3d(qkv[:, :, :2], None, (cos[:, None, None], sin[:, None, None]))
         q, k = qk.permute(2, 0, 3, 1, 4)
         v = qkv[:, :, 2].transpose(1, 2)
         per_frame = n // frames
@@ -172,7 +184,7 @@ class AdaLNBlock(nn.Module):
         self,
         x: torch.Tensor,
         cond: torch.Tensor,
-        rope: tuple[torch.Tensor, torch.Tensor, torch.Tensor],
+        rope: tuple[torch.Tensor, torch.Tensor],
         last_only: bool = False,
     ) -> torch.Tensor:
         """x [B, T*N, D]; cond [B, T, D] (the embedded action of each frame), broadcast over the

@@ -32,7 +32,7 @@ from torch import nn
 from arcbench.models import dinov2
 from arcbench.models.checkpoint import CheckpointError, load_file, load_into
 from arcbench.models.dinov2 import IMAGENET_MEAN, IMAGENET_STD, Mlp
-from arcbench.models.predictor_adaln import rope_tables
+from arcbench.models.predictor_adaln import pair_partner, rope_tables
 
 PATCH, TUBELET = 16, 2
 
@@ -85,8 +85,8 @@ class Attention(dinov2.Attention):
         b, n, c = x.shape
         q, k, v = self.qkv(x).reshape(b, n, 3, self.heads, c // self.heads).permute(2, 0, 3, 1, 4)
         if tables is not None:
-            cos, sin, perm = tables
-            q, k = q * cos + q[..., perm] * sin, k * cos + k[..., perm] * sin
+            cos, sin = tables
+            q, k = q * cos + pair_partner(q) * sin, k * cos + pair_partner(k) * sin
         out = F.scaled_dot_product_attention(q, k, v)
         return self.proj(out.transpose(1, 2).reshape(b, n, c))
 
