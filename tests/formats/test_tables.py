@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
@@ -25,6 +26,22 @@ def _cands(order: list[int]) -> bytes:
 
 def test_rows_are_sorted_so_bytes_do_not_depend_on_input_order() -> None:
     assert _cands([0, 1, 2]) == _cands([2, 0, 1])
+
+
+def test_a_list_column_from_one_array_writes_the_bytes_of_its_rows() -> None:
+    """Equal-length rows given as one 2-D (or deeper) array take the offsets path; the bytes
+    must be those of the same rows given one by one, zero-length rows included."""
+    rng = np.random.default_rng(0)
+    for shape in ((5, 3, 2), (4, 0), (1, 7)):
+        actions = rng.normal(size=shape)
+        columns = {
+            "anchor_id": [0] * shape[0],
+            "cand_id": list(range(shape[0])),
+            "family": ["f"] * shape[0],
+        }
+        as_array = tables.to_bytes("candidates", {**columns, "actions": actions})
+        as_rows = tables.to_bytes("candidates", {**columns, "actions": list(actions)})
+        assert as_array == as_rows
 
 
 def test_read_names_the_file_and_column(tmp_path: Path) -> None:

@@ -14,6 +14,7 @@ from arcbench.models.predictor_adaln import (
     AdaLNPredictor,
     ProprioEncoder,
     frame_causal_mask,
+    pair_partner,
     rope_3d,
 )
 from arcbench.models.rollout import unroll
@@ -133,3 +134,12 @@ def test_rope_uses_tiled_frequencies_and_interleaved_partners() -> None:
     torch.testing.assert_close(
         rope_3d(unrotated, torch.tensor([[3, 1, 2]]))[..., 24], unrotated[..., 24]
     )
+
+
+@pytest.mark.parametrize("head_dim", [20, 25, 64])
+def test_pair_partner_swaps_every_pair_and_keeps_an_odd_last_dim(head_dim: int) -> None:
+    x = torch.randn(2, 3, head_dim)
+    swapped = torch.arange(head_dim)
+    even = head_dim - head_dim % 2
+    swapped[:even] = swapped[:even].reshape(-1, 2).flip(-1).reshape(-1)
+    assert torch.equal(pair_partner(x), x[..., swapped])
