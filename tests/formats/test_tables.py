@@ -57,3 +57,15 @@ def test_read_names_the_file_and_column(tmp_path: Path) -> None:
         tables.SchemaMismatch, match=r"bad.parquet: candidates table has no column 'cand_id'"
     ):
         tables.read("candidates", path)
+
+
+def test_anchor_rows_maps_each_row_to_its_anchor_and_names_a_missing_one() -> None:
+    anchors = pa.table({"anchor_id": [5, 2, 9]})
+    rows = tables.anchor_rows(anchors, pa.table({"anchor_id": [9, 9, 2, 5, 2]}))
+    assert rows.tolist() == [2, 2, 1, 0, 1]
+    for ids in ([2, 7], [10], [1]):
+        with pytest.raises(KeyError, match=str(ids[-1])):
+            tables.anchor_rows(anchors, pa.table({"anchor_id": ids}))
+    empty = pa.table({"anchor_id": pa.array([], pa.int64())})
+    with pytest.raises(KeyError, match="3"):
+        tables.anchor_rows(empty, pa.table({"anchor_id": [3]}))

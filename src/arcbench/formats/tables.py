@@ -240,9 +240,19 @@ def read(kind: str, path: str | Path) -> pa.Table:
 
 
 def anchor_rows(anchors: pa.Table, table: pa.Table) -> np.ndarray:
-    """For each row of `table` (candidates, costs, scores), the row of its anchor in `anchors`."""
-    row_of = {int(a): i for i, a in enumerate(anchors.column("anchor_id").to_numpy())}
-    return np.array([row_of[int(a)] for a in table.column("anchor_id").to_numpy()], dtype=np.int64)
+    """For each row of `table` (candidates, costs, scores), the row of its anchor in `anchors`
+    (a sorted search, not a Python dict lookup per row: paper pools have ~10^5 rows). An anchor
+    id that `anchors` lacks is a KeyError naming it."""
+    ids = anchors.column("anchor_id").to_numpy().astype(np.int64)
+    wanted = table.column("anchor_id").to_numpy().astype(np.int64)
+    if not len(ids):
+        ids = np.array([np.iinfo(np.int64).min])  # matches nothing: every wanted id is missing
+    order = np.argsort(ids, kind="stable")
+    rows = order[np.searchsorted(ids, wanted, sorter=order).clip(max=len(ids) - 1)]
+    missing = wanted[ids[rows] != wanted]
+    if len(missing):
+        raise KeyError(int(missing[0]))
+    return rows.astype(np.int64)
 
 
 def list_column(table: pa.Table, name: str) -> np.ndarray:
