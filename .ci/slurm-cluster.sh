@@ -5,6 +5,9 @@
 #   .ci/slurm-cluster.sh start STATE_DIR [CPUS]   munged, slurmctld and slurmd; waits until idle
 #   .ci/slurm-cluster.sh stop STATE_DIR           stops the three daemons it started
 #
+# The cluster's owner is the process that ran `start` (its parent, or ARCBENCH_SLURM_OWNER): a
+# later `start` stops a cluster of this script's whose owner has died (a test session killed
+# before its teardown) and refuses one whose owner is alive.
 # Needs root (slurmd runs jobs as their submitter, munged as user munge). Everything the cluster
 # keeps (state, spool, logs, the job-completion log) lives in STATE_DIR; the one file outside it
 # is /etc/slurm/slurm.conf, where slurmd insists on reading its config. That file is written only
@@ -96,15 +99,29 @@ wait_idle() {
   die "node $NODE did not come up; see $state/slurmctld.log and $state/slurmd.log"
 }
 
+# A cluster this script started whose owner (the process that ran `start`, e.g. a test session
+# killed before its teardown) is gone is stopped; any other running cluster is left alone.
+stop_if_orphaned() {
+  local prev owner
+  prev=$(sed -n "s|^$MARK (state in \(.*\))$|\1|p" "$CONF" | head -n 1)
+  owner=$(cat "$prev/owner" 2>/dev/null || true)
+  if [ -z "$prev" ] || [ -z "$owner" ] || kill -0 "$owner" 2>/dev/null; then
+    die "a slurmctld already answers for $CONF; stop it first ($0 stop ITS_STATE_DIR)"
+  fi
+  echo "slurm-cluster: stopping an orphaned cluster (its owner, PID $owner, is gone; state in $prev)" >&2
+  stop "$prev"
+}
+
 start() {
   local state cpus
   state=$(realpath -m "$1")
   cpus=${2:-$(nproc)}
   need_tools
   if [ -e "$CONF" ] && scontrol ping 2>/dev/null | grep -q UP; then
-    die "a slurmctld already answers for $CONF; stop it first ($0 stop ITS_STATE_DIR)"
+    stop_if_orphaned
   fi
   mkdir -p "$state"
+  echo "${ARCBENCH_SLURM_OWNER:-$PPID}" >"$state/owner"
   write_conf "$state" "$cpus"
   start_munge "$state"
   slurmctld -i

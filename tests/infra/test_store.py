@@ -34,22 +34,6 @@ def test_put_is_content_addressed_read_only_and_deduplicated(tmp_path: Path) -> 
     assert not any((tmp_path / "store" / "tmp").iterdir())
 
 
-def test_a_re_put_writes_nothing_and_repairs_a_corrupt_copy(tmp_path: Path) -> None:
-    store = Store(tmp_path / "store")
-    src = tmp_path / "f.bin"
-    src.write_bytes(b"payload " * 1000)
-    sha = store.put_file(src)
-    stored = store.object_path(sha)
-    inode = stored.stat().st_ino
-    assert store.put_file(src) == sha and store.put_bytes(src.read_bytes()) == sha
-    assert stored.stat().st_ino == inode  # verified in place, not written again
-    _flip_byte(stored)
-    assert store.put_file(src) == sha  # the corrupt copy is set aside, the file's bytes stored
-    assert store.read_bytes(sha) == src.read_bytes() and stored.stat().st_ino != inode
-    [quarantined] = (tmp_path / "store" / "quarantine").iterdir()
-    assert quarantined.name.startswith(sha) and store.verify().ok
-
-
 def test_read_bytes_detects_corruption(tmp_path: Path) -> None:
     store = Store(tmp_path / "store")
     sha = store.put_bytes(b"payload")
@@ -173,27 +157,3 @@ def _flip_byte(path: Path) -> None:
     data = bytearray(path.read_bytes())
     data[len(data) // 2] ^= 0xFF
     path.write_bytes(bytes(data))
-
-
-def test_a_file_changed_during_put_is_stored_as_it_is_now(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """The kernel copy skips the second hash only while the file is unchanged: a writer that
-    appends between the hash and the copy sends the put through the hashing path."""
-    import arcbench.infra.store as store_module
-
-    store = Store(tmp_path / "store")
-    src = tmp_path / "f.bin"
-    src.write_bytes(b"first " * 1000)
-    stale = hashlib.sha256(src.read_bytes()).hexdigest()
-    real_copy = store_module.shutil.copyfile
-
-    def copy_after_a_write(a: str, b: str) -> str:
-        with open(a, "ab") as handle:
-            handle.write(b"appended")
-        return real_copy(a, b)
-
-    monkeypatch.setattr(store_module.shutil, "copyfile", copy_after_a_write)
-    sha = store.put_file(src)
-    assert sha == hashlib.sha256(src.read_bytes()).hexdigest() != stale
-    assert not store.has(stale) and store.verify().ok

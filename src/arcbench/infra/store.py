@@ -44,12 +44,6 @@ def sha256_file(path: str | os.PathLike[str]) -> str:
     return digest.hexdigest()
 
 
-def _identity(path: str | os.PathLike[str]) -> tuple[int, int, int, int]:
-    """What changes when a file's bytes change: inode, size, modification and change time."""
-    st = os.stat(path)
-    return st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns
-
-
 def resolve_root(configured: str | os.PathLike[str] | None = None) -> Path:
     """The store root: `ARCBENCH_STORE` if set, else the configured path, else the default."""
     return Path(os.environ.get(ENV_VAR) or configured or DEFAULT_ROOT)
@@ -137,58 +131,13 @@ class Store:
                     os.unlink(tmp)
 
     def put_file(self, path: str | os.PathLike[str]) -> str:
-        """Store the bytes of a file (the file itself is left untouched).
-
-        The file is hashed first: bytes the store already holds are not written again (a
-        re-run's outputs mostly are), the stored copy is re-hashed instead, one read where a
-        write and an fsync would be. A stored copy that fails that check is quarantined and
-        written anew. A new object is copied by the kernel without a second hash; the file's
-        identity (inode, size, change times) is compared before and after, and a file that
-        changed meanwhile goes through `put_stream`, which hashes the very bytes it writes.
-        """
-        before = _identity(path)
-        sha = sha256_file(path)
-        if self._holds_intact(sha):
-            return sha
-        with self._lock(exclusive=False):
-            tmp_dir = self.root / "tmp"
-            tmp_dir.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=tmp_dir, prefix="put-")
-            os.close(fd)
-            try:
-                shutil.copyfile(path, tmp)
-                with open(tmp, "rb") as copy:
-                    os.fsync(copy.fileno())
-                if _identity(path) == before:
-                    return self._commit(tmp, sha)
-            finally:
-                with contextlib.suppress(FileNotFoundError):
-                    os.unlink(tmp)
+        """Store the bytes of a file (the file itself is left untouched)."""
         with open(path, "rb") as handle:
             return self.put_stream(handle)
 
     def put_bytes(self, data: bytes) -> str:
-        """Store an in-memory byte string (not written again if already held, as `put_file`)."""
-        sha = hashlib.sha256(data).hexdigest()
-        if self._holds_intact(sha):
-            return sha
+        """Store an in-memory byte string."""
         return self.put_stream(io.BytesIO(data))
-
-    def _holds_intact(self, sha: str) -> bool:
-        """Whether the object `sha` is stored and its bytes still hash to its name; a stored
-        copy that does not is moved to quarantine (so the caller writes it again)."""
-        path = self.object_path(sha)
-        with self._lock(exclusive=False):
-            try:
-                actual = sha256_file(path)
-            except FileNotFoundError:
-                return False
-            if actual == sha:
-                return True
-            # Another writer may have found it first and moved it already.
-            with contextlib.suppress(FileNotFoundError):
-                self._quarantine(sha, path)
-            return False
 
     def _quarantine(self, name: str, path: Path) -> Path:
         """Move a corrupt object aside (never delete it) and return where it went."""
