@@ -276,18 +276,20 @@ def _replay_command(sub: Any) -> None:
 
 
 def cmd_estimate(args: argparse.Namespace) -> int:
+    from arcbench.infra.config import load_yaml
     from arcbench.infra.records import Records
     from arcbench.scale_estimate import estimate, measured_jobs
 
-    scales = yaml.safe_load(Path(args.config).read_text())["scales"]
+    scales = load_yaml(args.config)["scales"]
     for name in (args.measured, args.scale):
         if name not in scales:
             raise ArcbenchError(
                 f"{args.config}: key 'scales': expected a scale named '{name}', got {sorted(scales)}"
             )
-    jobs = measured_jobs(Records(_store(args)), Path("."))
+    store = _store(args)
+    jobs = measured_jobs(Records(store), Path("."))
     if not jobs:
-        raise ArcbenchError(f"{_store(args).root}: no run records to estimate from (run first)")
+        raise ArcbenchError(f"{store.root}: no run records to estimate from (run first)")
     rows = estimate(jobs, scales[args.measured], scales[args.scale])
     print(
         f"{'rule':<28} {'jobs':>4} {args.measured + ' s':>11} {'x':>7} {args.scale + ' s':>11}"

@@ -139,14 +139,6 @@ class Store:
         """Store an in-memory byte string."""
         return self.put_stream(io.BytesIO(data))
 
-    def _quarantine(self, name: str, path: Path) -> Path:
-        """Move a corrupt object aside (never delete it) and return where it went."""
-        qdir = self.root / "quarantine"
-        qdir.mkdir(parents=True, exist_ok=True)
-        moved = qdir / f"{name}.{time.strftime('%Y%m%dT%H%M%S')}.{os.getpid()}"
-        os.replace(path, moved)
-        return moved
-
     def adopt(self, tmp_path: str | os.PathLike[str], sha: str) -> str:
         """Move an already hashed file that lives on the store's filesystem into place.
 
@@ -205,7 +197,11 @@ class Store:
                 path = self.object_path(name)
                 actual = sha256_file(path)
                 if actual != name:
-                    corrupt.append((name, actual, self._quarantine(name, path)))
+                    qdir = self.root / "quarantine"
+                    qdir.mkdir(parents=True, exist_ok=True)
+                    moved = qdir / f"{name}.{time.strftime('%Y%m%dT%H%M%S')}.{os.getpid()}"
+                    os.replace(path, moved)
+                    corrupt.append((name, actual, moved))
         return VerifyReport(checked=checked, corrupt=corrupt)
 
     def sweep(self, live: Callable[[], set[str]], dry_run: bool = True) -> list[str]:
