@@ -105,9 +105,11 @@ def test_write_json_is_sorted_indented_and_declared(
 ) -> None:
     monkeypatch.chdir(tmp_path)
     j = Job("make_a", {}, [], ["a.json"], {}, 1, Store(tmp_path / "store"))
-    sha = j.write_json("a.json", {"b": 1.5, "a": [1, 2]})
+    j.write_json("a.json", {"b": 1.5, "a": [1, 2]})
     assert Path("a.json").read_text() == '{\n  "a": [\n    1,\n    2\n  ],\n  "b": 1.5\n}\n'
-    assert j.store.read_bytes(sha) == Path("a.json").read_bytes()
+    assert not any(j.store.iter_objects())  # stored when the job finishes, not before
+    (out,) = j.finish()["outputs"]
+    assert j.store.read_bytes(out["sha256"]) == Path("a.json").read_bytes()
     with pytest.raises(ArcbenchError, match="not a declared output"):
         j.write_json("other.json", {})
 

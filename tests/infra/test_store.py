@@ -57,6 +57,36 @@ def test_verify_quarantines_a_flipped_byte_and_reports_it(tmp_path: Path) -> Non
     assert not store.has(bad) and store.has(good)
 
 
+def test_re_put_compares_the_held_copy_instead_of_writing_again(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    store = Store(tmp_path / "store")
+    src = tmp_path / "f.bin"
+    src.write_bytes(b"rebuilt but unchanged" * 1000)
+    sha = store.put_file(src)
+
+    def no_write(*args: object, **kwargs: object) -> None:
+        raise AssertionError("a held object was written again")
+
+    monkeypatch.setattr("arcbench.infra.store.tempfile.mkstemp", no_write)
+    assert store.put_file(src) == sha
+
+
+def test_re_put_over_a_corrupt_held_copy_quarantines_it_and_writes_the_bytes(
+    tmp_path: Path,
+) -> None:
+    store = Store(tmp_path / "store")
+    src = tmp_path / "f.bin"
+    src.write_bytes(b"the true bytes" * 1000)
+    sha = store.put_file(src)
+    _flip_byte(store.object_path(sha))
+    assert store.put_file(src) == sha
+    assert store.read_bytes(sha) == src.read_bytes()
+    (moved,) = (tmp_path / "store" / "quarantine").iterdir()
+    assert moved.name.startswith(sha) and moved.read_bytes() != src.read_bytes()
+    assert store.verify().ok
+
+
 def test_cli_verify_exit_codes_name_the_object(tmp_path: Path) -> None:
     store = Store(tmp_path / "store")
     sha = store.put_bytes(b"x" * 1000)

@@ -162,11 +162,14 @@ class GridEnv(Env):
 
     def true_cost(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """Breadth-first moves from each terminal sub-cell to its goal sub-cell: one search per
-        distinct goal (all in one call), then one gather over every candidate."""
-        cells = terminal.astype(int)
-        unique, which = np.unique(goal.astype(int), axis=0, return_inverse=True)
-        table = np.stack(self._search(unique))
-        return table[which.ravel(), cells[:, 0], cells[:, 1]].astype(float)
+        distinct goal (all in one call), then one gather over every candidate. Goals are told
+        apart by their flat cell index: a 1-D unique, where one over rows sorts a struct view
+        and took a sixth of a grid pool's execution."""
+        cells, width = terminal.astype(int), self.free.shape[1]
+        flat = goal.astype(int) @ np.array([width, 1])
+        unique, which = np.unique(flat, return_inverse=True)
+        table = np.stack(self._search(np.stack(np.divmod(unique, width), axis=1)))
+        return table[which, cells[:, 0], cells[:, 1]].astype(float)
 
     def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """Reaching the goal's coarse cell."""

@@ -39,7 +39,8 @@ CODE = (REPO_ROOT / "src", REPO_ROOT / "workflow")
 
 @dataclass
 class Job:
-    """A job in progress: writes its outputs atomically, into `results/` and the store at once.
+    """A job in progress: writes its outputs atomically into `results/`, and into the store when
+    it finishes.
 
     Construct it directly in tests; `from_snakemake` builds it inside a rule's script.
     """
@@ -80,22 +81,21 @@ class Job:
     # writing outputs
     @contextlib.contextmanager
     def writer(self, path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
-        """An atomic binary writer for one declared output; the bytes also go into the store."""
-        key = self._declared(path)
-        with atomic_writer(key) as handle:
+        """An atomic binary writer for one declared output. Its bytes go into the store when
+        the job finishes, with every other output: after a traced job's end mark, so what
+        the store already holds cannot change the files the body is seen to open."""
+        with atomic_writer(self._declared(path)) as handle:
             yield handle
-        self._written[key] = self.store.put_file(key)
 
-    def write_bytes(self, path: str | os.PathLike[str], data: bytes) -> str:
+    def write_bytes(self, path: str | os.PathLike[str], data: bytes) -> None:
         with self.writer(path) as handle:
             handle.write(data)
-        return self._written[str(path)]
 
-    def write_json(self, path: str | os.PathLike[str], obj: Any) -> str:
+    def write_json(self, path: str | os.PathLike[str], obj: Any) -> None:
         """One declared output as JSON: sorted keys, two-space indent, a final newline, so the
         same object always gives the same bytes. Only layout, never a number, is chosen here:
         floats are written as Python's shortest round-trip repr."""
-        return self.write_bytes(path, (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode())
+        self.write_bytes(path, (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode())
 
     def adopt(self, path: str | os.PathLike[str], sha: str) -> None:
         """Register an output that was already put into the store (e.g. a verified download)."""

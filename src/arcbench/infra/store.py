@@ -114,26 +114,43 @@ class Store:
         object already exists the copy is dropped, so identical bytes are stored once.
         """
         with self._lock(exclusive=False):
-            tmp_dir = self.root / "tmp"
-            tmp_dir.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=tmp_dir, prefix="put-")
-            try:
-                digest = hashlib.sha256()
-                with os.fdopen(fd, "wb") as out:
-                    while chunk := source.read(CHUNK):
-                        digest.update(chunk)
-                        out.write(chunk)
-                    out.flush()
-                    os.fsync(out.fileno())
-                return self._commit(tmp, digest.hexdigest())
-            finally:
-                with contextlib.suppress(FileNotFoundError):
-                    os.unlink(tmp)
+            return self._write(source)
+
+    def _write(self, source: BinaryIO) -> str:
+        tmp_dir = self.root / "tmp"
+        tmp_dir.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=tmp_dir, prefix="put-")
+        try:
+            digest = hashlib.sha256()
+            with os.fdopen(fd, "wb") as out:
+                while chunk := source.read(CHUNK):
+                    digest.update(chunk)
+                    out.write(chunk)
+                out.flush()
+                os.fsync(out.fileno())
+            return self._commit(tmp, digest.hexdigest())
+        finally:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
 
     def put_file(self, path: str | os.PathLike[str]) -> str:
-        """Store the bytes of a file (the file itself is left untouched)."""
-        with open(path, "rb") as handle:
-            return self.put_stream(handle)
+        """Store the bytes of a file (the file itself is left untouched).
+
+        A file is hashed first: rebuilding an unchanged artifact re-puts bytes the store already
+        holds, and writing and fsyncing them again would cost as much as the first put. The
+        held copy is compared byte for byte instead (a compare is far cheaper than a second
+        hash, and equal bytes under the file's hash are a verified object); one that differs is
+        corrupt, so it is quarantined like `verify` does and the file's bytes are written anew.
+        """
+        with self._lock(exclusive=False):
+            sha = sha256_file(path)
+            held = self.object_path(sha)
+            if held.is_file():
+                if _same_bytes(path, held):
+                    return sha
+                self._quarantine(sha)
+            with open(path, "rb") as handle:
+                return self._write(handle)
 
     def put_bytes(self, data: bytes) -> str:
         """Store an in-memory byte string."""
@@ -197,12 +214,16 @@ class Store:
                 path = self.object_path(name)
                 actual = sha256_file(path)
                 if actual != name:
-                    qdir = self.root / "quarantine"
-                    qdir.mkdir(parents=True, exist_ok=True)
-                    moved = qdir / f"{name}.{time.strftime('%Y%m%dT%H%M%S')}.{os.getpid()}"
-                    os.replace(path, moved)
-                    corrupt.append((name, actual, moved))
+                    corrupt.append((name, actual, self._quarantine(name)))
         return VerifyReport(checked=checked, corrupt=corrupt)
+
+    def _quarantine(self, name: str) -> Path:
+        """Move a corrupt object aside (it is never deleted) and return where it went."""
+        qdir = self.root / "quarantine"
+        qdir.mkdir(parents=True, exist_ok=True)
+        moved = qdir / f"{name}.{time.strftime('%Y%m%dT%H%M%S')}.{os.getpid()}"
+        os.replace(self.object_path(name), moved)
+        return moved
 
     def sweep(self, live: Callable[[], set[str]], dry_run: bool = True) -> list[str]:
         """Remove every object not in `live()` (and stale `tmp/` files); return what was (or would be) removed.
@@ -221,6 +242,17 @@ class Store:
                     path.unlink()
                 shutil.rmtree(self.root / "tmp", ignore_errors=True)
             return doomed
+
+
+def _same_bytes(a: str | os.PathLike[str], b: Path) -> bool:
+    """Whether two files hold the same bytes (sizes first, then chunk by chunk)."""
+    if os.path.getsize(a) != b.stat().st_size:
+        return False
+    with open(a, "rb") as left, open(b, "rb") as right:
+        while chunk := left.read(CHUNK):
+            if chunk != right.read(CHUNK):
+                return False
+    return True
 
 
 def _fsync_dir(path: Path) -> None:

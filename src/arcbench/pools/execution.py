@@ -54,11 +54,10 @@ def execute_pool(
             success[idx] = env.success(terminal[idx], goals[rows[idx]])
             if progress is not None:
                 progress(len(idx))
-    ids, which = np.unique(cand_anchor, return_inverse=True)
-    high, low = np.full(len(ids), -np.inf), np.full(len(ids), np.inf)
-    np.maximum.at(high, which, cost)
-    np.minimum.at(low, which, cost)
-    useful = (high - low)[which] > tau  # an anchor is useful when its costs spread past tau
+    high, low = np.full(len(starts), -np.inf), np.full(len(starts), np.inf)
+    np.maximum.at(high, rows, cost)  # per anchor row: `rows` already groups the candidates
+    np.minimum.at(low, rows, cost)
+    useful = (high - low)[rows] > tau  # an anchor is useful when its costs spread past tau
     return tables.to_bytes(
         "costs",
         {
