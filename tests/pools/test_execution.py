@@ -4,12 +4,20 @@ from __future__ import annotations
 
 import io
 
+from pathlib import Path
+
 import numpy as np
 import pyarrow.parquet as pq
+import pytest
 
+from arcbench.envs.registry import env_factory
 from arcbench.envs.wall import WallEnv
 from arcbench.formats import tables
+from arcbench.infra.config import load_yaml
+from arcbench.pools.candidates import PoolSpec, make_pool
 from arcbench.pools.execution import execute_pool
+
+REPO = Path(__file__).resolve().parents[2]
 
 
 def _pool(actions: np.ndarray) -> tuple:
@@ -66,3 +74,17 @@ def test_costs_bytes_are_deterministic() -> None:
     anchors, cands = _pool(rng.normal(0, 0.5, size=(2, 3, 10, 2)))
     first = execute_pool(lambda seed: WallEnv(), anchors, cands, tau=0.01)
     assert first == execute_pool(lambda seed: WallEnv(), anchors, cands, tau=0.01, chunk=2)
+
+
+@pytest.mark.parametrize("env_name", ["pusht", "metaworld", "pointmaze"])
+def test_costs_in_forked_workers_equal_one_process(env_name: str) -> None:
+    """The pieces run in other processes, on envs that executed other pieces before (or none):
+    the bytes are those of one process, because each candidate starts from a restored state."""
+    families = tuple(load_yaml(REPO / "config.yaml")["envs"]["families"][env_name].items())
+    spec = PoolSpec(env_name, "test", (0, 1), 3, families, 30)
+    anchors, cands = (pq.read_table(io.BytesIO(b)) for b in make_pool(spec, 0, {"grid_k": 4}))
+    factory = env_factory(env_name, {"grid_k": 4})
+    one = execute_pool(factory, anchors, cands, tau=0.01)
+    seen: list[int] = []
+    assert execute_pool(factory, anchors, cands, tau=0.01, progress=seen.append, workers=2) == one
+    assert sum(seen) == cands.num_rows and len(seen) >= 8  # at least four pieces per worker

@@ -16,6 +16,11 @@ with job(snakemake) as j:
         total=candidates.num_rows, desc=f"{env_name} candidates executed", mininterval=2.0
     ) as bar:
         costs = execute_pool(
-            factory, anchors, candidates, snakemake.params.tau, progress=bar.update
+            factory,
+            anchors,
+            candidates,
+            snakemake.params.tau,
+            progress=bar.update,
+            workers=j.threads,
         )
     j.write_bytes(snakemake.output[0], costs)

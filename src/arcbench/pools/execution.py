@@ -6,7 +6,9 @@ separate artifact from the pool, so that no deployable scorer ever has it among 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import multiprocessing
+import multiprocessing.pool
+from collections.abc import Callable, Iterable, Iterator
 
 import numpy as np
 import pyarrow as pa
@@ -22,13 +24,18 @@ def execute_pool(
     tau: float,
     progress: Callable[[int], None] | None = None,
     chunk: int = 8192,
+    workers: int = 1,
 ) -> bytes:
     """Execute every candidate from its anchor's start and compare the terminal to the goal.
 
-    Candidates of anchors that share an env (one pool seed) are executed in chunks of `chunk`
-    rows: batch-first simulators vectorise over a chunk, and progress is reported per chunk.
-    The numpy simulators pay a fixed cost per step and call, so the chunk is large (8192 rows
-    of 31 states are a few MB): Wall ran at 0.55x its step loop in chunks of 512.
+    Candidates of anchors that share an env (one pool seed) are executed in pieces of at most
+    `chunk` rows: batch-first simulators vectorise over a piece, and progress is reported per
+    piece. The numpy simulators pay a fixed cost per step and call, so a piece is large (8192
+    rows of 31 states are a few MB). With `workers` > 1 the pieces (at least four per worker,
+    for balance) run in that many forked processes, each building its own env per seed: the
+    simulators step one candidate at a time on one core (pymunk, MetaWorld's MuJoCo), so the
+    job's cores would otherwise sit idle. Every candidate starts from its restored start
+    state, so the bytes do not depend on the split (tested against one process).
     """
     horizon = int(candidates.schema.metadata[b"horizon"])
     action_dim = int(candidates.schema.metadata[b"action_dim"])
@@ -41,17 +48,20 @@ def execute_pool(
         len(cand_anchor), horizon, action_dim
     )
     rows = tables.anchor_rows(anchors, candidates)
+    size = chunk if workers <= 1 else max(1, min(chunk, -(-len(rows) // (4 * workers))))
+    pieces = [
+        (int(seed), members[lo : lo + size])
+        for seed in np.unique(seeds)
+        for members in [np.flatnonzero(seeds[rows] == seed)]
+        for lo in range(0, len(members), size)
+    ]
+    tasks = ((seed, starts[rows[i]], actions[i], goals[rows[i]]) for seed, i in pieces)
     terminal = np.empty((len(cand_anchor), starts.shape[1]))
     cost = np.empty(len(cand_anchor))
     success = np.empty(len(cand_anchor), dtype=bool)
-    for seed in np.unique(seeds):
-        env = env_factory(int(seed))
-        members = np.flatnonzero(seeds[rows] == seed)
-        for lo in range(0, len(members), chunk):
-            idx = members[lo : lo + chunk]
-            terminal[idx] = env.rollout(starts[rows[idx]], actions[idx])[:, -1]
-            cost[idx] = env.true_cost(terminal[idx], goals[rows[idx]])
-            success[idx] = env.success(terminal[idx], goals[rows[idx]])
+    with _Executor(env_factory, workers) as run:
+        for (_, idx), (t, c, ok) in zip(pieces, run(tasks), strict=True):
+            terminal[idx], cost[idx], success[idx] = t, c, ok
             if progress is not None:
                 progress(len(idx))
     high, low = np.full(len(starts), -np.inf), np.full(len(starts), np.inf)
@@ -69,3 +79,49 @@ def execute_pool(
             "useful": useful,
         },
     )
+
+
+Task = tuple[int, np.ndarray, np.ndarray, np.ndarray]  # seed, starts, actions, goals
+Outcome = tuple[np.ndarray, np.ndarray, np.ndarray]  # terminal, true cost, success
+
+_ENVS: dict[int, Env] = {}  # a worker's envs by pool seed, built on first use
+_FACTORY: Callable[[int], Env] | None = None
+
+
+def _execute(task: Task) -> Outcome:
+    """One piece: roll the candidates out from their starts and score the terminals."""
+    seed, start, acts, goal = task
+    if seed not in _ENVS:
+        assert _FACTORY is not None
+        _ENVS[seed] = _FACTORY(seed)
+    env = _ENVS[seed]
+    terminal = env.rollout(start, acts)[:, -1]
+    return terminal, env.true_cost(terminal, goal), env.success(terminal, goal)
+
+
+class _Executor:
+    """Runs pieces in order, in this process or in `workers` forked ones (fork: the env
+    factory is a closure and need not pickle; the costs job has not started torch or any
+    other thread pool, so forking it is safe). Either way the envs live only as long as the
+    call, so two pools never share one."""
+
+    def __init__(self, factory: Callable[[int], Env], workers: int) -> None:
+        self.factory, self.workers = factory, workers
+        self.pool: multiprocessing.pool.Pool | None = None
+
+    def __enter__(self) -> Callable[[Iterable[Task]], Iterator[Outcome]]:
+        global _FACTORY
+        _FACTORY = self.factory
+        _ENVS.clear()
+        if self.workers <= 1:
+            return lambda tasks: map(_execute, tasks)
+        self.pool = multiprocessing.get_context("fork").Pool(self.workers)
+        return lambda tasks: self.pool.imap(_execute, tasks)  # type: ignore[union-attr]
+
+    def __exit__(self, *exc: object) -> None:
+        global _FACTORY
+        if self.pool is not None:
+            self.pool.terminate()
+            self.pool.join()
+        _FACTORY = None
+        _ENVS.clear()
