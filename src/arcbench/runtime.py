@@ -51,6 +51,11 @@ def configure_torch(threads: int, device: str = "cpu") -> None:
         )
     torch.set_num_threads(threads)
     torch.use_deterministic_algorithms(True)
+    # Deterministic mode also NaN-fills every new tensor's memory, a debugging aid: 8.9% of a
+    # predictor training step's CPU time (11,398 fills in 32 steps), and no result changes
+    # without it (the trained weights are bit-identical; an op that read unset memory would
+    # show up as nondeterminism, which the byte-identical rebuild tests catch).
+    torch.utils.deterministic.fill_uninitialized_memory = False
     torch.set_flush_denormal(True)  # avoids 100x slow-downs when CEM samples concentrate
 
 
