@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import io
+import os
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import numpy as np
@@ -87,3 +89,16 @@ def test_costs_in_forked_workers_equal_one_process(env_name: str) -> None:
     seen: list[int] = []
     assert execute_pool(factory, anchors, cands, tau=0.01, progress=seen.append, workers=2) == one
     assert sum(seen) == cands.num_rows and len(seen) >= 8  # at least four pieces per worker
+
+
+class _CrashingWall(WallEnv):
+    """A simulator that dies mid-pool (as a segfaulting native library would)."""
+
+    def rollout(self, start_states: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        os._exit(3)
+
+
+def test_a_worker_that_dies_fails_the_job_instead_of_hanging_it() -> None:
+    anchors, cands = _pool(np.zeros((2, 2, 10, 2)))
+    with pytest.raises(BrokenProcessPool):
+        execute_pool(lambda seed: _CrashingWall(), anchors, cands, tau=0.01, workers=2)

@@ -7,8 +7,8 @@ separate artifact from the pool, so that no deployable scorer ever has it among 
 from __future__ import annotations
 
 import multiprocessing
-import multiprocessing.pool
 from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pyarrow as pa
@@ -101,13 +101,14 @@ def _execute(task: Task) -> Outcome:
 
 class _Executor:
     """Runs pieces in order, in this process or in `workers` forked ones (fork: the env
-    factory is a closure and need not pickle; the costs job has not started torch or any
-    other thread pool, so forking it is safe). Either way the envs live only as long as the
+    factory is a closure and need not pickle; the costs job runs no torch, so no thread pool
+    is forked half-way). A worker that dies (a simulator crash) raises `BrokenProcessPool`
+    here instead of leaving the job waiting for its piece. The envs live only as long as the
     call, so two pools never share one."""
 
     def __init__(self, factory: Callable[[int], Env], workers: int) -> None:
         self.factory, self.workers = factory, workers
-        self.pool: multiprocessing.pool.Pool | None = None
+        self.pool: ProcessPoolExecutor | None = None
 
     def __enter__(self) -> Callable[[Iterable[Task]], Iterator[Outcome]]:
         global _FACTORY
@@ -115,13 +116,13 @@ class _Executor:
         _ENVS.clear()
         if self.workers <= 1:
             return lambda tasks: map(_execute, tasks)
-        self.pool = multiprocessing.get_context("fork").Pool(self.workers)
-        return lambda tasks: self.pool.imap(_execute, tasks)  # type: ignore[union-attr]
+        context = multiprocessing.get_context("fork")
+        self.pool = ProcessPoolExecutor(self.workers, mp_context=context)
+        return lambda tasks: self.pool.map(_execute, tasks)  # type: ignore[union-attr]
 
     def __exit__(self, *exc: object) -> None:
         global _FACTORY
         if self.pool is not None:
-            self.pool.terminate()
-            self.pool.join()
+            self.pool.shutdown(cancel_futures=True)
         _FACTORY = None
         _ENVS.clear()
