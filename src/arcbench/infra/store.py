@@ -148,7 +148,8 @@ class Store:
             if held.is_file():
                 if _same_bytes(path, held):
                     return sha
-                self._quarantine(sha)
+                with contextlib.suppress(FileNotFoundError):  # a concurrent put moved it first
+                    self._quarantine(sha)
             with open(path, "rb") as handle:
                 return self._write(handle)
 
