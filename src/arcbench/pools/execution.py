@@ -48,13 +48,9 @@ def execute_pool(
         len(cand_anchor), horizon, action_dim
     )
     rows = tables.anchor_rows(anchors, candidates)
-    size = chunk if workers <= 1 else max(1, min(chunk, -(-len(rows) // (4 * workers))))
-    pieces = [
-        (int(seed), members[lo : lo + size])
-        for seed in np.unique(seeds)
-        for members in [np.flatnonzero(seeds[rows] == seed)]
-        for lo in range(0, len(members), size)
-    ]
+    pieces = _pieces(
+        seeds[rows], chunk if workers <= 1 else min(chunk, -(-len(rows) // (4 * workers)))
+    )
     tasks = ((seed, starts[rows[i]], actions[i], goals[rows[i]]) for seed, i in pieces)
     terminal = np.empty((len(cand_anchor), starts.shape[1]))
     cost = np.empty(len(cand_anchor))
@@ -79,6 +75,16 @@ def execute_pool(
             "useful": useful,
         },
     )
+
+
+def _pieces(cand_seeds: np.ndarray, size: int) -> list[tuple[int, np.ndarray]]:
+    """The candidates' rows cut into pieces of at most `size`, each within one pool seed."""
+    return [
+        (int(seed), members[lo : lo + size])
+        for seed in np.unique(cand_seeds)
+        for members in [np.flatnonzero(cand_seeds == seed)]
+        for lo in range(0, len(members), max(1, size))
+    ]
 
 
 Task = tuple[int, np.ndarray, np.ndarray, np.ndarray]  # seed, starts, actions, goals
