@@ -473,7 +473,7 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
 ) -> None:
     """Same config and seed in a fresh working directory, under `--cores 1` where the smoke build
     had 2: every file the rebuild writes under results/ has the smoke build's bytes - pools and
-    costs, datasets, models (trained on the config's 2 threads, not Snakemake's 1 core), scores
+    costs (executed by the config's 2 workers, not Snakemake's 1 core), datasets, models, scores
     and the leakage audit (no run-record hashes or times in it). Run records may differ."""
     targets = [
         "results/candidates/wall/test/costs.parquet",
@@ -494,5 +494,5 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
     assert "results/scores/wall/test/local/official_l2.parquet" in produced
     differ = [f for f in produced if sha256_file(wf.workdir / f) != sha256_file(smoke.workdir / f)]
     assert differ == []
-    log = (wf.workdir / "logs/train_encoder/wall/dinov2.log").read_text()
+    log = (wf.workdir / "logs/candidate_costs/wall/test.log").read_text()
     assert "2 threads (config) on 1 core(s)" in log
