@@ -87,6 +87,27 @@ def test_re_put_over_a_corrupt_held_copy_quarantines_it_and_writes_the_bytes(
     assert store.verify().ok
 
 
+def test_a_file_changed_between_hash_and_copy_is_stored_as_it_is_now(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A new object is copied without a second hash; the file's stat guards that shortcut."""
+    store = Store(tmp_path / "store")
+    src = tmp_path / "f.bin"
+    src.write_bytes(b"first bytes")
+
+    def hash_then_rewrite(path: Path) -> str:
+        sha = sha256_file(path)
+        time.sleep(0.01)
+        Path(path).write_bytes(b"bytes written while it was being put")
+        return sha
+
+    monkeypatch.setattr("arcbench.infra.store.sha256_file", hash_then_rewrite)
+    sha = store.put_file(src)
+    assert sha == hashlib.sha256(src.read_bytes()).hexdigest()
+    assert store.read_bytes(sha) == b"bytes written while it was being put"
+    assert store.verify().ok and not any((tmp_path / "store" / "tmp").iterdir())
+
+
 def test_cli_verify_exit_codes_name_the_object(tmp_path: Path) -> None:
     store = Store(tmp_path / "store")
     sha = store.put_bytes(b"x" * 1000)

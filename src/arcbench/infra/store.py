@@ -116,19 +116,29 @@ class Store:
         with self._lock(exclusive=False):
             return self._write(source)
 
-    def _write(self, source: BinaryIO) -> str:
+    def _write(self, source: BinaryIO, known: tuple[str, os.stat_result] | None = None) -> str:
+        """Copy `source` to `tmp/`, fsync it and commit it under its SHA-256: hashed while it
+        is copied, or `known` (the hash of a file and its stat when it was hashed), trusted
+        only while the file's inode, size and modification time are still those."""
         tmp_dir = self.root / "tmp"
         tmp_dir.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=tmp_dir, prefix="put-")
         try:
-            digest = hashlib.sha256()
+            digest = hashlib.sha256() if known is None else None
             with os.fdopen(fd, "wb") as out:
                 while chunk := source.read(CHUNK):
-                    digest.update(chunk)
+                    if digest is not None:
+                        digest.update(chunk)
                     out.write(chunk)
                 out.flush()
                 os.fsync(out.fileno())
-            return self._commit(tmp, digest.hexdigest())
+            if digest is not None:
+                return self._commit(tmp, digest.hexdigest())
+            sha, before = known  # type: ignore[misc]
+            if _identity(os.fstat(source.fileno())) != _identity(before):
+                source.seek(0)  # changed since it was hashed: store what it holds now
+                return self._write(source)
+            return self._commit(tmp, sha)
         finally:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
@@ -141,8 +151,12 @@ class Store:
         held copy is compared byte for byte instead (a compare is far cheaper than a second
         hash, and equal bytes under the file's hash are a verified object); one that differs is
         corrupt, so it is quarantined like `verify` does and the file's bytes are written anew.
+        A new object is copied without hashing again; that the file did not change between the
+        hash and the copy is checked on its inode, size and modification time, and a file that
+        did is stored by hashing while it is copied.
         """
         with self._lock(exclusive=False):
+            before = os.stat(path)
             sha = sha256_file(path)
             held = self.object_path(sha)
             if held.is_file():
@@ -151,7 +165,7 @@ class Store:
                 with contextlib.suppress(FileNotFoundError):  # a concurrent put moved it first
                     self._quarantine(sha)
             with open(path, "rb") as handle:
-                return self._write(handle)
+                return self._write(handle, known=(sha, before))
 
     def put_bytes(self, data: bytes) -> str:
         """Store an in-memory byte string."""
@@ -243,6 +257,11 @@ class Store:
                     path.unlink()
                 shutil.rmtree(self.root / "tmp", ignore_errors=True)
             return doomed
+
+
+def _identity(st: os.stat_result) -> tuple[int, int, int, int]:
+    """What changes when a file's bytes are rewritten: its inode, size and mtime."""
+    return (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
 
 
 def _same_bytes(a: str | os.PathLike[str], b: Path) -> bool:
