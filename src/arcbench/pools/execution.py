@@ -6,6 +6,7 @@ separate artifact from the pool, so that no deployable scorer ever has it among 
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor
@@ -55,7 +56,7 @@ def execute_pool(
     terminal = np.empty((len(cand_anchor), starts.shape[1]))
     cost = np.empty(len(cand_anchor))
     success = np.empty(len(cand_anchor), dtype=bool)
-    with _Executor(env_factory, workers) as run:
+    with _executor(env_factory, workers) as run:
         for (_, idx), (t, c, ok) in zip(pieces, run(tasks), strict=True):
             terminal[idx], cost[idx], success[idx] = t, c, ok
             if progress is not None:
@@ -105,30 +106,27 @@ def _execute(task: Task) -> Outcome:
     return terminal, env.true_cost(terminal, goal), env.success(terminal, goal)
 
 
-class _Executor:
+@contextlib.contextmanager
+def _executor(
+    factory: Callable[[int], Env], workers: int
+) -> Iterator[Callable[[Iterable[Task]], Iterator[Outcome]]]:
     """Runs pieces in order, in this process or in `workers` forked ones (fork: the env
     factory is a closure and need not pickle; the costs job runs no torch, so no thread pool
     is forked half-way). A worker that dies (a simulator crash) raises `BrokenProcessPool`
     here instead of leaving the job waiting for its piece. The envs live only as long as the
     call, so two pools never share one."""
-
-    def __init__(self, factory: Callable[[int], Env], workers: int) -> None:
-        self.factory, self.workers = factory, workers
-        self.pool: ProcessPoolExecutor | None = None
-
-    def __enter__(self) -> Callable[[Iterable[Task]], Iterator[Outcome]]:
-        global _FACTORY
-        _FACTORY = self.factory
-        _ENVS.clear()
-        if self.workers <= 1:
-            return lambda tasks: map(_execute, tasks)
-        context = multiprocessing.get_context("fork")
-        self.pool = ProcessPoolExecutor(self.workers, mp_context=context)
-        return lambda tasks: self.pool.map(_execute, tasks)  # type: ignore[union-attr]
-
-    def __exit__(self, *exc: object) -> None:
-        global _FACTORY
-        if self.pool is not None:
-            self.pool.shutdown(cancel_futures=True)
+    global _FACTORY
+    _FACTORY = factory
+    _ENVS.clear()
+    try:
+        if workers <= 1:
+            yield lambda tasks: map(_execute, tasks)
+        else:
+            pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
+            try:
+                yield lambda tasks: pool.map(_execute, tasks)
+            finally:
+                pool.shutdown(cancel_futures=True)  # a failed piece cancels the rest
+    finally:
         _FACTORY = None
         _ENVS.clear()
