@@ -18,7 +18,8 @@ threads:
   costs: 2 # forked workers (arcbench.pools.execution): the simulators step on one core
   # Training on 1 thread, two jobs side by side: at these widths a second torch thread gives
   # 1.38x (predictor step 0.687 -> 0.498 s) and two 1-thread jobs together 1.31x the steps/s of
-  # one 2-thread job (encoder 1.33x), measured on this 2-core machine, 2026-12-16.
+  # one 2-thread job (encoder 1.33x) in isolation; in the main job, where they share memory
+  # bandwidth, the four training jobs took 688 s two at a time vs 730 s one at a time (2026-12-16).
   train: 1
   # Scoring runs under strace for the leakage audit; under ptrace, torch's thread-pool
   # synchronisation (futex) slows a 2-thread job ~8x (measured 14 vs 115 candidates/s), one
