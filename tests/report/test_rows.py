@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 from conftest import Workflow
 
@@ -102,10 +104,35 @@ def test_undertraining_rows_are_sorted_by_env_and_epochs(smoke: Workflow, monkey
         for epochs, model in reversed(sweep)
         for e in _entries((env,), (model,))
     ]
-    table = rows.undertraining(entries)
+    table = rows.undertraining(entries, _settings(smoke))
     assert to_csv(table) == Path(layout.path("table_csv", table="undertraining")).read_bytes()
     keys = [(r["env"], r["predictor_epochs"]) for r in table]
     assert keys == sorted(keys)
+    assert [r["shipped"] for r in table] == [e == training["predictor_epochs"] for _, e in keys]
+    for env in ("metaworld", "pusht"):
+        largest = [r for r in table if r["env"] == env][-1]  # compared with itself
+        assert largest["regret_minus_largest"] == largest["wrong_minus_largest"] == 0.0
+        assert not largest["differs_from_largest"]
+
+
+def test_a_budget_differs_from_the_largest_only_where_a_paired_ci_excludes_zero() -> None:
+    settings = {"level": 0.95, "resamples": 2000, "seed": 0}
+    anchors = pd.DataFrame(
+        {"anchor_id": range(40), "useful": [True] * 38 + [False] * 2, "wrong": 1.0}
+    )
+    largest = anchors.assign(top1_regret=np.linspace(0.0, 0.2, 40))
+    noisy = anchors.assign(top1_regret=largest["top1_regret"] + np.tile([0.05, -0.05], 20))
+    worse = anchors.assign(top1_regret=largest["top1_regret"] + 0.05)
+    same = rows._against_largest(noisy, largest, settings)
+    assert same["regret_minus_largest"] == pytest.approx(0.0, abs=1e-12)
+    assert same["regret_ci_low"] < 0 < same["regret_ci_high"]
+    assert not same["differs_from_largest"]
+    moved = rows._against_largest(worse, largest, settings)
+    assert moved["regret_minus_largest"] == pytest.approx(0.05)
+    assert moved["differs_from_largest"]
+    # the two non-useful anchors are left out: a difference there alone moves nothing
+    off = largest.assign(top1_regret=largest["top1_regret"] + ([0.0] * 38 + [9.0, 9.0]))
+    assert not rows._against_largest(off, largest, settings)["differs_from_largest"]
 
 
 def test_typeset_cells() -> None:

@@ -16,6 +16,7 @@ rule undertraining_table:
     params:
         code=fingerprint("undertraining_table.py"),
         entries=undertraining_entries,
+        settings=audit_settings,
     script:
         "../scripts/undertraining_table.py"
 

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from arcbench.audit import metrics
+import pandas as pd
+
+from arcbench.audit import metrics, stats
 from arcbench.audit.summaries import model_label, regret_cell, summarise_entry
 from arcbench.formats import tables
 from arcbench.report.writers import TexSpec
@@ -120,20 +122,55 @@ TOPOLOGY_STRESS = TexSpec(
 UNDERTRAINING_MEANS = {
     k: metrics.RANK_MEANS[k] for k in ("mean_top1_regret", "wrong_rate", "hit@1", "hit@3")
 }
+# per-anchor column -> table key prefix of its paired difference to the env's largest budget
+UNDERTRAINING_DIFFS = {"top1_regret": "regret", "wrong": "wrong"}
 
 
-def undertraining(entries: list[Entry]) -> Rows:
-    """The undertraining control: per env x predictor epochs, metrics over useful anchors."""
-    rows = []
+def _against_largest(
+    per: pd.DataFrame, largest: pd.DataFrame, settings: dict[str, Any]
+) -> dict[str, Any]:
+    """Paired differences (this budget - the largest) of the per-anchor top-1 regret and wrong
+    flag over the useful anchors, each with its bootstrap CI. "The numbers stopped moving" is
+    then a computed statement, not a reading of two means: a budget whose CIs both contain 0 is
+    indistinguishable from the largest on these anchors."""
+    pair = per.merge(largest, on="anchor_id", suffixes=("", "_largest"), validate="one_to_one")
+    pair = pair[pair["useful"]]
+    row: dict[str, Any] = {}
+    for column, key in UNDERTRAINING_DIFFS.items():
+        diffs = (pair[column] - pair[f"{column}_largest"]).to_numpy()
+        lo, hi = stats.paired_bootstrap_ci(
+            diffs, settings["level"], settings["resamples"], settings["seed"]
+        )
+        row[f"{key}_minus_largest"] = float(diffs.mean())
+        row[f"{key}_ci_low"], row[f"{key}_ci_high"] = lo, hi
+    row["differs_from_largest"] = any(
+        row[f"{key}_ci_low"] > 0 or row[f"{key}_ci_high"] < 0
+        for key in UNDERTRAINING_DIFFS.values()
+    )
+    return row
+
+
+def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
+    """The undertraining control: per env x predictor epochs, metrics over useful anchors and
+    the paired difference to the same env's largest budget (`_against_largest`); `shipped`
+    marks the budget the audits use (model `local`)."""
+    per = []
     for entry in entries:
         scores = tables.read("scores", entry["scores"])
-        per = metrics.per_anchor(metrics.joined(scores, tables.read("costs", entry["costs"])))
+        anchors = metrics.per_anchor(metrics.joined(scores, tables.read("costs", entry["costs"])))
+        per.append((entry, scores, anchors))
+    by_budget = sorted(per, key=lambda item: item[0]["epochs"])
+    largest = {entry["env"]: anchors for entry, _, anchors in by_budget}  # the last one wins
+    rows = []
+    for entry, scores, anchors in per:
         rows.append(
             {
                 "env": entry["env"],
                 "predictor_epochs": entry["epochs"],
+                "shipped": entry["model"] == "local",
                 "model_source": scores.schema.metadata[b"model_source"].decode(),
-                **metrics.useful_means(per, UNDERTRAINING_MEANS),
+                **metrics.useful_means(anchors, UNDERTRAINING_MEANS),
+                **_against_largest(anchors, largest[entry["env"]], settings),
             }
         )
     return sorted(rows, key=lambda r: (r["env"], r["predictor_epochs"]))
