@@ -6,6 +6,7 @@ import pytest
 import yaml
 
 from arcbench.cli import main
+from arcbench.infra.config import per_env
 from arcbench.infra.records import Records
 from arcbench.infra.store import Store
 from arcbench.scale_estimate import estimate, measured_jobs
@@ -53,7 +54,9 @@ def test_each_job_scales_by_its_own_counts(run: tuple[Records, Path]) -> None:
     data_ratio = (data[1]["trajectories"] * data[1]["length"]) / (
         data[0]["trajectories"] * data[0]["length"]
     )
-    epochs = sum(SCALES["paper"]["training"]["undertraining_epochs"])
+    training = SCALES["paper"]["training"]
+    shipped = per_env(training["predictor_epochs"], "pusht")  # trained as the main predictor
+    epochs = sum(e for e in training["undertraining_epochs"] if e != shipped)
     sweep = rows["train_predictor_epochs"]
     assert sweep.jobs == 2 and sweep.estimated_s == pytest.approx(4 * epochs * data_ratio)
 

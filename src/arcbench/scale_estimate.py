@@ -21,6 +21,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
+from arcbench.infra.config import per_env
 from arcbench.infra.records import Records
 
 Counts = dict[str, Any]
@@ -43,6 +44,10 @@ def _masking(counts: Counts, env: str) -> float:
     return float(cl["episodes"][env] * plans)
 
 
+def _epochs(counts: Counts, env: str) -> float:
+    return float(per_env(counts["training"]["predictor_epochs"], env))
+
+
 def _all_pools(counts: Counts, envs: list[str], splits: list[str]) -> float:
     return sum(_pool(counts, e, s) for e in envs for s in splits if s in counts["pools"][e])
 
@@ -60,9 +65,9 @@ UNITS: dict[str, Units] = {
     "probe_select": lambda c, w: _all_pools(c, [w["env"]], ["train", "val"]),
     "probe_evaluate": lambda c, w: _all_pools(c, [w["env"]], ["train", "val", "test"]),
     "train_encoder": lambda c, w: float(c["training"]["encoder_steps"]),
-    "train_predictor": lambda c, w: c["training"]["predictor_epochs"] * _data(c, w["env"]),
+    "train_predictor": lambda c, w: _epochs(c, w["env"]) * _data(c, w["env"]),
     "train_predictor_epochs": lambda c, w: float(w["epochs"]) * _data(c, w["env"]),
-    "train_swap_predictor": lambda c, w: c["training"]["predictor_epochs"] * _data(c, w["env"]),
+    "train_swap_predictor": lambda c, w: _epochs(c, w["env"]) * _data(c, w["env"]),
     "masking_episodes": lambda c, w: _masking(c, w["env"]),
     "mirage_probe": lambda c, w: float(
         c["closed_loop"]["episodes"][w["env"]] * len(c["closed_loop"]["seeds"])
@@ -143,7 +148,7 @@ def measured_jobs(records: Records, workdir: Path) -> list[Job]:
 def estimate(jobs: list[Job], measured: Counts, target: Counts) -> list[RuleEstimate]:
     """Per rule: the measured seconds scaled job by job to the target counts. The undertraining
     sweep's predictors (one job per epoch count, a list that differs per scale) are scaled by
-    their per-epoch time and summed over the target's epoch counts."""
+    their per-epoch time and summed over the target's epoch counts, less each env's own."""
     by_rule: dict[str, list[Job]] = {}
     for job in jobs:
         by_rule.setdefault(job.rule, []).append(job)
@@ -183,4 +188,5 @@ def _sweep_estimate(jobs: list[Job], measured: Counts, target: Counts) -> float:
         sum(rates) / len(rates) * units(target, {"env": env, "epochs": str(e)})
         for (env, _), rates in per_unit.items()
         for e in epochs
+        if e != _epochs(target, env)  # an env's own budget is its main predictor, not swept
     )

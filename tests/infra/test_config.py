@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from arcbench.infra.config import load_yaml, validate
+from arcbench.infra.config import load_yaml, per_env, validate
 from arcbench.infra.errors import ConfigError
 
 REPO = Path(__file__).resolve().parents[2]
@@ -74,3 +74,19 @@ def test_missing_and_mistyped_top_level_keys_are_named(config: dict) -> None:
     errors = _errors(config)
     assert "missing required key(s) ['scale']" in errors
     assert "key 'locks': expected type string, got 7" in errors
+
+
+def test_predictor_epochs_is_one_count_or_one_per_env(config: dict) -> None:
+    training = config["scales"]["default"]["training"]
+    training["predictor_epochs"] = 6
+    validate(config, SCHEMA)
+    assert per_env(training["predictor_epochs"], "metaworld") == 6
+    training["predictor_epochs"] = {"pointmaze": 6, "wall": 6, "pusht": 6, "metaworld": 20}
+    validate(config, SCHEMA)
+    assert per_env(training["predictor_epochs"], "metaworld") == 20
+    del training["predictor_epochs"]["wall"]
+    training["predictor_epochs"]["pusht"] = 0
+    message = _errors(config)
+    key = "key 'scales.default.training.predictor_epochs"
+    assert f"{key}': missing required key(s) ['wall']" in message
+    assert f"{key}.pusht': expected a number >= 1, got 0" in message

@@ -112,27 +112,30 @@ def test_undertraining_rows_are_sorted_by_env_and_epochs(smoke: Workflow, monkey
     for env in ("metaworld", "pusht"):
         largest = [r for r in table if r["env"] == env][-1]  # compared with itself
         assert largest["regret_minus_largest"] == largest["wrong_minus_largest"] == 0.0
-        assert not largest["differs_from_largest"]
+        assert largest["better_budgets"] == "" and not largest["undertrained"]
 
 
-def test_a_budget_differs_from_the_largest_only_where_a_paired_ci_excludes_zero() -> None:
+def test_only_a_significantly_better_larger_budget_makes_one_undertrained() -> None:
     settings = {"level": 0.95, "resamples": 2000, "seed": 0}
     anchors = pd.DataFrame(
         {"anchor_id": range(40), "useful": [True] * 38 + [False] * 2, "wrong": 1.0}
     )
-    largest = anchors.assign(top1_regret=np.linspace(0.0, 0.2, 40))
-    noisy = anchors.assign(top1_regret=largest["top1_regret"] + np.tile([0.05, -0.05], 20))
-    worse = anchors.assign(top1_regret=largest["top1_regret"] + 0.05)
-    same = rows._against_largest(noisy, largest, settings)
-    assert same["regret_minus_largest"] == pytest.approx(0.0, abs=1e-12)
-    assert same["regret_ci_low"] < 0 < same["regret_ci_high"]
-    assert not same["differs_from_largest"]
-    moved = rows._against_largest(worse, largest, settings)
-    assert moved["regret_minus_largest"] == pytest.approx(0.05)
-    assert moved["differs_from_largest"]
+    larger = anchors.assign(top1_regret=np.linspace(0.0, 0.2, 40))
+    noisy = anchors.assign(top1_regret=larger["top1_regret"] + np.tile([0.05, -0.05], 20))
+    cells = rows._against_largest(noisy, larger, settings)
+    assert cells["regret_minus_largest"] == pytest.approx(0.0, abs=1e-12)
+    assert cells["regret_ci_low"] < 0 < cells["regret_ci_high"]
+    assert cells["wrong_minus_largest"] == cells["wrong_ci_low"] == cells["wrong_ci_high"] == 0
+    assert not rows._improves(noisy, larger, settings)  # indistinguishable
+    assert rows._improves(
+        anchors.assign(top1_regret=larger["top1_regret"] + 0.05), larger, settings
+    )
+    overfit = anchors.assign(top1_regret=larger["top1_regret"] - 0.05)
+    assert not rows._improves(overfit, larger, settings)  # the larger budget is worse
+    assert rows._improves(larger, larger.assign(wrong=0.0), settings)  # the wrong rate alone
     # the two non-useful anchors are left out: a difference there alone moves nothing
-    off = largest.assign(top1_regret=largest["top1_regret"] + ([0.0] * 38 + [9.0, 9.0]))
-    assert not rows._against_largest(off, largest, settings)["differs_from_largest"]
+    off = larger.assign(top1_regret=larger["top1_regret"] + ([0.0] * 38 + [9.0, 9.0]))
+    assert not rows._improves(off, larger, settings)
 
 
 def test_typeset_cells() -> None:

@@ -37,8 +37,12 @@ def variant_outputs():
     swap = [b["model"] for b in SWAP.values() if b["model"] != MODEL]
     if MODEL != "local":
         return score_outputs(swap, envs=VARIANT_ENVS)
-    epochs = config["scales"][SCALE]["training"]["undertraining_epochs"]
-    return score_outputs(swap + [f"local_ep{e}" for e in epochs], envs=VARIANT_ENVS)
+    sweep = [
+        score_outputs([model], envs=[env])
+        for env in VARIANT_ENVS
+        for _, model in undertraining_sweep(env)[1:]
+    ]
+    return score_outputs(swap, envs=VARIANT_ENVS) + [f for files in sweep for f in files]
 
 
 def plugin_outputs():

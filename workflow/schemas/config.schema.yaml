@@ -139,7 +139,17 @@ properties:
                 uniqueItems: true
                 items: {type: integer, minimum: 1}
               encoder_steps: {type: integer, minimum: 1}
-              predictor_epochs: {type: integer, minimum: 1}
+              predictor_epochs:
+                description: predictor epochs of the audited local models, one count for every env or one per env (set by the undertraining table)
+                type: [integer, object]
+                minimum: 1
+                additionalProperties: false
+                required: [pointmaze, wall, pusht, metaworld]
+                properties:
+                  pointmaze: {type: integer, minimum: 1}
+                  wall: {type: integer, minimum: 1}
+                  pusht: {type: integer, minimum: 1}
+                  metaworld: {type: integer, minimum: 1}
           datasets:
             type: object
             additionalProperties: false

@@ -122,55 +122,70 @@ TOPOLOGY_STRESS = TexSpec(
 UNDERTRAINING_MEANS = {
     k: metrics.RANK_MEANS[k] for k in ("mean_top1_regret", "wrong_rate", "hit@1", "hit@3")
 }
-# per-anchor column -> table key prefix of its paired difference to the env's largest budget
+# per-anchor column -> table key prefix of its paired difference to another budget
 UNDERTRAINING_DIFFS = {"top1_regret": "regret", "wrong": "wrong"}
+
+
+def _paired(
+    per: pd.DataFrame, other: pd.DataFrame, settings: dict[str, Any]
+) -> dict[str, tuple[float, float, float]]:
+    """Per table key: the mean paired difference (this budget - `other`) of its per-anchor
+    column over the useful anchors, and its bootstrap CI at the audits' level and resamples."""
+    pair = per.merge(other, on="anchor_id", suffixes=("", "_other"), validate="one_to_one")
+    pair = pair[pair["useful"]]
+    out = {}
+    for column, key in UNDERTRAINING_DIFFS.items():
+        diffs = (pair[column] - pair[f"{column}_other"]).to_numpy()
+        lo, hi = stats.paired_bootstrap_ci(
+            diffs, settings["level"], settings["resamples"], settings["seed"]
+        )
+        out[key] = (float(diffs.mean()), lo, hi)
+    return out
+
+
+def _improves(per: pd.DataFrame, larger: pd.DataFrame, settings: dict[str, Any]) -> bool:
+    """A larger budget is better on these anchors: the CI of (this - larger) lies above 0 for
+    the top-1 regret or the wrong rate."""
+    return any(lo > 0 for _, lo, _ in _paired(per, larger, settings).values())
 
 
 def _against_largest(
     per: pd.DataFrame, largest: pd.DataFrame, settings: dict[str, Any]
-) -> dict[str, Any]:
-    """Paired differences (this budget - the largest) of the per-anchor top-1 regret and wrong
-    flag over the useful anchors, each with its bootstrap CI. "The numbers stopped moving" is
-    then a computed statement, not a reading of two means: a budget whose CIs both contain 0 is
-    indistinguishable from the largest on these anchors."""
-    pair = per.merge(largest, on="anchor_id", suffixes=("", "_largest"), validate="one_to_one")
-    pair = pair[pair["useful"]]
-    row: dict[str, Any] = {}
-    for column, key in UNDERTRAINING_DIFFS.items():
-        diffs = (pair[column] - pair[f"{column}_largest"]).to_numpy()
-        lo, hi = stats.paired_bootstrap_ci(
-            diffs, settings["level"], settings["resamples"], settings["seed"]
-        )
-        row[f"{key}_minus_largest"] = float(diffs.mean())
-        row[f"{key}_ci_low"], row[f"{key}_ci_high"] = lo, hi
-    row["differs_from_largest"] = any(
-        row[f"{key}_ci_low"] > 0 or row[f"{key}_ci_high"] < 0
-        for key in UNDERTRAINING_DIFFS.values()
-    )
-    return row
+) -> dict[str, float]:
+    cells = {}
+    for key, (mean, lo, hi) in _paired(per, largest, settings).items():
+        cells |= {f"{key}_minus_largest": mean, f"{key}_ci_low": lo, f"{key}_ci_high": hi}
+    return cells
 
 
 def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
-    """The undertraining control: per env x predictor epochs, metrics over useful anchors and
-    the paired difference to the same env's largest budget (`_against_largest`); `shipped`
-    marks the budget the audits use (model `local`)."""
-    per = []
-    for entry in entries:
+    """The undertraining control: per env x predictor epochs, metrics over useful anchors, the
+    paired difference to the same env's largest budget, and `better_budgets`: the larger
+    budgets that beat this one (`_improves`). A budget is `undertrained` when any does, so
+    "the numbers stopped moving" is computed, not read off two means: a larger budget that is
+    worse (overfitting) or indistinguishable does not count against it. `shipped` marks the
+    budget the audits use (model `local`)."""
+    per: dict[str, list[tuple[Entry, Any, pd.DataFrame]]] = {}
+    for entry in sorted(entries, key=lambda e: (e["env"], e["epochs"])):
         scores = tables.read("scores", entry["scores"])
         anchors = metrics.per_anchor(metrics.joined(scores, tables.read("costs", entry["costs"])))
-        per.append((entry, scores, anchors))
-    by_budget = sorted(per, key=lambda item: item[0]["epochs"])
-    largest = {entry["env"]: anchors for entry, _, anchors in by_budget}  # the last one wins
+        per.setdefault(entry["env"], []).append((entry, scores, anchors))
     rows = []
-    for entry, scores, anchors in per:
-        rows.append(
-            {
-                "env": entry["env"],
-                "predictor_epochs": entry["epochs"],
-                "shipped": entry["model"] == "local",
-                "model_source": scores.schema.metadata[b"model_source"].decode(),
-                **metrics.useful_means(anchors, UNDERTRAINING_MEANS),
-                **_against_largest(anchors, largest[entry["env"]], settings),
-            }
-        )
-    return sorted(rows, key=lambda r: (r["env"], r["predictor_epochs"]))
+    for budgets in per.values():
+        for i, (entry, scores, anchors) in enumerate(budgets):
+            better = [
+                e["epochs"] for e, _, a in budgets[i + 1 :] if _improves(anchors, a, settings)
+            ]
+            rows.append(
+                {
+                    "env": entry["env"],
+                    "predictor_epochs": entry["epochs"],
+                    "shipped": entry["model"] == "local",
+                    "model_source": scores.schema.metadata[b"model_source"].decode(),
+                    **metrics.useful_means(anchors, UNDERTRAINING_MEANS),
+                    **_against_largest(anchors, budgets[-1][2], settings),
+                    "better_budgets": " ".join(map(str, better)),
+                    "undertrained": bool(better),
+                }
+            )
+    return rows

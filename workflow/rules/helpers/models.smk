@@ -26,7 +26,7 @@ def predictor_settings(wildcards):
     """Architecture and budget of one local predictor; the undertraining sweep sets its epochs."""
     lm = config["local_models"]
     epochs = getattr(wildcards, "epochs", None)
-    default = config["scales"][SCALE]["training"]["predictor_epochs"]
+    default = per_env(config["scales"][SCALE]["training"]["predictor_epochs"], wildcards.env)
     return {
         "encoder_arch": encoder_arch(),
         "arch": lm["predictor"],
@@ -59,7 +59,9 @@ def swap_settings(wildcards):
     lm, swap = config["local_models"], config["official"]["swap"]
     return {
         "arch": swap_arch(config, wildcards.backbone, wildcards.env),
-        "epochs": config["scales"][SCALE]["training"]["predictor_epochs"],
+        "epochs": per_env(
+            config["scales"][SCALE]["training"]["predictor_epochs"], wildcards.env
+        ),
         "batch": lm["predictor_batch"],
         "lr": lm["predictor_lr"],
         "hist": lm["hist"],

@@ -29,15 +29,20 @@ def audited_files(entries):
     return entry_files(entries, keys) + leakage_files(entries)
 
 
+def undertraining_sweep(env):
+    """(epochs, model) of one env's main predictor and of each sweep budget other than its own."""
+    training = config["scales"][SCALE]["training"]
+    shipped = per_env(training["predictor_epochs"], env)
+    sweep = [(e, f"local_ep{e}") for e in training["undertraining_epochs"] if e != shipped]
+    return [(shipped, "local"), *sweep]
+
+
 def undertraining_entries(wildcards):
     """The main predictor and every sweep predictor of Push-T and MetaWorld, on the test split."""
-    training = config["scales"][SCALE]["training"]
-    sweep = [(training["predictor_epochs"], "local")]
-    sweep += [(e, f"local_ep{e}") for e in training["undertraining_epochs"]]
     return [
         {**entry, "epochs": epochs}
         for env in VARIANT_ENVS
-        for epochs, model in sweep
+        for epochs, model in undertraining_sweep(env)
         for entry in pool_entries([env], [model])
     ]
 
