@@ -56,7 +56,7 @@ def test_each_job_scales_by_its_own_counts(run: tuple[Records, Path]) -> None:
     )
     training = SCALES["paper"]["training"]
     shipped = per_env(training["predictor_epochs"], "pusht")  # trained as the main predictor
-    epochs = sum(e for e in training["undertraining_epochs"] if e != shipped)
+    epochs = sum(e for e in per_env(training["undertraining_epochs"], "pusht") if e != shipped)
     sweep = rows["train_predictor_epochs"]
     assert sweep.jobs == 2 and sweep.estimated_s == pytest.approx(4 * epochs * data_ratio)
 

@@ -183,10 +183,10 @@ def _sweep_estimate(jobs: list[Job], measured: Counts, target: Counts) -> float:
     for j in jobs:
         key = (j.wildcards["env"], j.wildcards["variant"])
         per_unit.setdefault(key, []).append(j.seconds / units(measured, j.wildcards))
-    epochs = target["training"]["undertraining_epochs"]
+    sweep = target["training"]["undertraining_epochs"]
     return sum(
         sum(rates) / len(rates) * units(target, {"env": env, "epochs": str(e)})
         for (env, _), rates in per_unit.items()
-        for e in epochs
+        for e in per_env(sweep, env)
         if e != _epochs(target, env)  # an env's own budget is its main predictor, not swept
     )

@@ -76,7 +76,7 @@ def test_missing_and_mistyped_top_level_keys_are_named(config: dict) -> None:
     assert "key 'locks': expected type string, got 7" in errors
 
 
-def test_predictor_epochs_is_one_count_or_one_per_env(config: dict) -> None:
+def test_training_budgets_are_set_once_or_per_env(config: dict) -> None:
     training = config["scales"]["default"]["training"]
     training["predictor_epochs"] = 6
     validate(config, SCHEMA)
@@ -90,3 +90,12 @@ def test_predictor_epochs_is_one_count_or_one_per_env(config: dict) -> None:
     key = "key 'scales.default.training.predictor_epochs"
     assert f"{key}': missing required key(s) ['wall']" in message
     assert f"{key}.pusht': expected a number >= 1, got 0" in message
+    training["predictor_epochs"] = 6
+    training["undertraining_epochs"] = {"pusht": [1, 20], "metaworld": [1, 40]}
+    validate(config, SCHEMA)
+    assert per_env(training["undertraining_epochs"], "metaworld") == [1, 40]
+    training["undertraining_epochs"] = {"pusht": [1, 1]}
+    message = _errors(config)
+    key = "key 'scales.default.training.undertraining_epochs"
+    assert f"{key}': missing required key(s) ['metaworld']" in message
+    assert f"{key}.pusht': " in message  # a repeated budget

@@ -134,10 +134,15 @@ properties:
             required: [encoder_steps, predictor_epochs, undertraining_epochs]
             properties:
               undertraining_epochs:
-                description: predictor epochs of the undertraining control (besides predictor_epochs)
-                type: array
+                description: predictor epochs of the undertraining control (besides predictor_epochs), one list for every env or one per sweep env
+                type: [array, object]
                 uniqueItems: true
                 items: {type: integer, minimum: 1}
+                additionalProperties: false
+                required: [pusht, metaworld]
+                properties:
+                  pusht: {$ref: "#/$defs/epoch_list"}
+                  metaworld: {$ref: "#/$defs/epoch_list"}
               encoder_steps: {type: integer, minimum: 1}
               predictor_epochs:
                 description: predictor epochs of the audited local models, one count for every env or one per env (set by the undertraining table)
@@ -428,6 +433,7 @@ properties:
                     normalize_reps: {type: boolean}
                     input_size: {type: integer, minimum: 16}
 $defs:
+  epoch_list: {type: array, uniqueItems: true, items: {type: integer, minimum: 1}}
   planner:
     type: object
     additionalProperties: false

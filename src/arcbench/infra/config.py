@@ -41,10 +41,11 @@ def load_config(paths: list[str | Path], schema_path: str | Path) -> dict[str, A
     return config
 
 
-def per_env(value: int | dict[str, int], env: str) -> int:
-    """A count given once for every env or per env (`predictor_epochs: 6` or
-    `{pusht: 6, metaworld: 20, ...}`): the undertraining table sets each env's budget where that
-    env's own numbers stop moving, and one env's need should not multiply another's cost."""
+def per_env(value: Any, env: str) -> Any:
+    """A setting given once for every env or per env (`predictor_epochs: 6` or
+    `{pusht: 6, metaworld: 20, ...}`, likewise the sweep's epoch lists): the undertraining table
+    sets each env's budget where that env's own numbers stop moving, and one env's need should
+    not multiply another's cost."""
     return value[env] if isinstance(value, dict) else value
 
 

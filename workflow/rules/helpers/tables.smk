@@ -33,7 +33,8 @@ def undertraining_sweep(env):
     """(epochs, model) of one env's main predictor and of each sweep budget other than its own."""
     training = config["scales"][SCALE]["training"]
     shipped = per_env(training["predictor_epochs"], env)
-    sweep = [(e, f"local_ep{e}") for e in training["undertraining_epochs"] if e != shipped]
+    epochs = per_env(training["undertraining_epochs"], env)
+    sweep = [(e, f"local_ep{e}") for e in epochs if e != shipped]
     return [(shipped, "local"), *sweep]
 
 
