@@ -233,7 +233,13 @@ scales:
     closed_loop: {seeds: [100, 101, 102], episodes: {pointmaze: 6, pusht: 6, wall: 6, metaworld: 2}, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}, diagnosis: {episodes: 3, planner: {iterations: 30, samples: 300, elites: 10, horizon: 6}}}
     cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 2, metaworld: 1}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
     gap: {episodes: {raw: 4, mix25: 4, mix50: 4, probe: 4}}
-    training: {encoder_steps: 400, predictor_epochs: 6, undertraining_epochs: [1, 2, 20]}
+    # Set by the undertraining table (README "The undertraining control"): Push-T's predictor is
+    # best at 6 epochs (10 and 20 are no better), MetaWorld's 6 and 10 are beaten by 20 and 40 is
+    # no better than 20. The sweep goes past each env's budget. PointMaze and Wall are not swept.
+    training:
+      encoder_steps: 400
+      predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 20}
+      undertraining_epochs: {pusht: [1, 2, 10, 20], metaworld: [1, 2, 6, 10, 40]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
       wall: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -252,7 +258,13 @@ scales:
     closed_loop: {seeds: [100, 101, 102], episodes: {pointmaze: 48, pusht: 48, wall: 48, metaworld: 48}, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}, diagnosis: {episodes: 12, planner: {iterations: 30, samples: 300, elites: 10, horizon: 6}}}
     cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 24, metaworld: 12}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
     gap: {episodes: {raw: 16, mix25: 16, mix50: 16, probe: 4}} # 48 and 12 over the 3 seeds, as the paper
-    training: {encoder_steps: 6000, predictor_epochs: 50, undertraining_epochs: [1, 5, 10, 25]}
+    # The paper's counts are its anchors, candidates, seeds and episodes; the local stand-ins'
+    # budget (encoder steps, predictor epochs, datasets) is ours, the default's, where its
+    # undertraining table shows the numbers stopped moving (a larger budget no better).
+    training:
+      encoder_steps: 400
+      predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 20}
+      undertraining_epochs: {pusht: [1, 2, 10, 20], metaworld: [1, 2, 6, 10, 40]}
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
       wall: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
@@ -262,8 +274,8 @@ scales:
       fourrooms: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
       umaze_straddle: {test: {seeds: [0], anchors: 256}}
       fourrooms_straddle: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
-    datasets:
-      pointmaze: {trajectories: 2000, length: 100}
-      wall: {trajectories: 1920, length: 50}
-      pusht: {trajectories: 2000, length: 100}
-      metaworld: {trajectories: 1000, length: 100}
+    datasets: # the default's (see training above)
+      pointmaze: {trajectories: 400, length: 50}
+      wall: {trajectories: 400, length: 50}
+      pusht: {trajectories: 400, length: 50}
+      metaworld: {trajectories: 300, length: 50}
