@@ -42,7 +42,9 @@ def variant_outputs():
         for env in VARIANT_ENVS
         for _, model in undertraining_sweep(env)[1:]
     ]
-    return score_outputs(swap, envs=VARIANT_ENVS) + [f for files in sweep for f in files]
+    return score_outputs(swap, envs=VARIANT_ENVS) + [
+        f for files in sweep for f in files
+    ]
 
 
 def plugin_outputs():

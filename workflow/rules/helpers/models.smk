@@ -26,7 +26,9 @@ def predictor_settings(wildcards):
     """Architecture and budget of one local predictor; the undertraining sweep sets its epochs."""
     lm = config["local_models"]
     epochs = getattr(wildcards, "epochs", None)
-    default = per_env(config["scales"][SCALE]["training"]["predictor_epochs"], wildcards.env)
+    default = per_env(
+        config["scales"][SCALE]["training"]["predictor_epochs"], wildcards.env
+    )
     return {
         "encoder_arch": encoder_arch(),
         "arch": lm["predictor"],
