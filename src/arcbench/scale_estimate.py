@@ -21,7 +21,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from arcbench.infra.config import per_env
+from arcbench.infra.config import per_env, swept_epochs
 from arcbench.infra.records import Records
 
 Counts = dict[str, Any]
@@ -183,10 +183,8 @@ def _sweep_estimate(jobs: list[Job], measured: Counts, target: Counts) -> float:
     for j in jobs:
         key = (j.wildcards["env"], j.wildcards["variant"])
         per_unit.setdefault(key, []).append(j.seconds / units(measured, j.wildcards))
-    sweep = target["training"]["undertraining_epochs"]
     return sum(
         sum(rates) / len(rates) * units(target, {"env": env, "epochs": str(e)})
         for (env, _), rates in per_unit.items()
-        for e in per_env(sweep, env)
-        if e != _epochs(target, env)  # an env's own budget is its main predictor, not swept
+        for e in swept_epochs(target["training"], env)
     )

@@ -122,20 +122,22 @@ def test_only_a_significantly_better_larger_budget_makes_one_undertrained() -> N
     )
     larger = anchors.assign(top1_regret=np.linspace(0.0, 0.2, 40))
     noisy = anchors.assign(top1_regret=larger["top1_regret"] + np.tile([0.05, -0.05], 20))
-    cells = rows._against_largest(noisy, larger, settings)
+    cells = rows._against_largest(rows._paired(noisy, larger, settings))
     assert cells["regret_minus_largest"] == pytest.approx(0.0, abs=1e-12)
     assert cells["regret_ci_low"] < 0 < cells["regret_ci_high"]
     assert cells["wrong_minus_largest"] == cells["wrong_ci_low"] == cells["wrong_ci_high"] == 0
-    assert not rows._improves(noisy, larger, settings)  # indistinguishable
+    assert not rows._improves(rows._paired(noisy, larger, settings))  # indistinguishable
     assert rows._improves(
-        anchors.assign(top1_regret=larger["top1_regret"] + 0.05), larger, settings
+        rows._paired(anchors.assign(top1_regret=larger["top1_regret"] + 0.05), larger, settings)
     )
     overfit = anchors.assign(top1_regret=larger["top1_regret"] - 0.05)
-    assert not rows._improves(overfit, larger, settings)  # the larger budget is worse
-    assert rows._improves(larger, larger.assign(wrong=0.0), settings)  # the wrong rate alone
+    assert not rows._improves(rows._paired(overfit, larger, settings))  # the larger budget is worse
+    assert rows._improves(
+        rows._paired(larger, larger.assign(wrong=0.0), settings)
+    )  # the wrong rate alone
     # the two non-useful anchors are left out: a difference there alone moves nothing
     off = larger.assign(top1_regret=larger["top1_regret"] + ([0.0] * 38 + [9.0, 9.0]))
-    assert not rows._improves(off, larger, settings)
+    assert not rows._improves(rows._paired(off, larger, settings))
 
 
 def test_typeset_cells() -> None:

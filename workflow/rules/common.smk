@@ -14,7 +14,7 @@ try:
     import arcbench
     from arcbench import layout
     from arcbench.envs.registry import ENV_MODULES, topology_protocol
-    from arcbench.infra.config import per_env
+    from arcbench.infra.config import per_env, swept_epochs
     from arcbench.infra.config import validate as validate_config
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint

@@ -49,6 +49,13 @@ def per_env(value: Any, env: str) -> Any:
     return value[env] if isinstance(value, dict) else value
 
 
+def swept_epochs(training: dict[str, Any], env: str) -> list[int]:
+    """The undertraining sweep's epoch counts of one env, less its own budget (that predictor is
+    the main one, trained once): what the DAG trains and what `arcbench estimate` scales."""
+    shipped = per_env(training["predictor_epochs"], env)
+    return [e for e in per_env(training["undertraining_epochs"], env) if e != shipped]
+
+
 _SCALARS = {"integer": int, "number": (int, float), "boolean": bool}
 
 

@@ -143,17 +143,15 @@ def _paired(
     return out
 
 
-def _improves(per: pd.DataFrame, larger: pd.DataFrame, settings: dict[str, Any]) -> bool:
-    """A larger budget is better on these anchors: the CI of (this - larger) lies above 0 for
-    the top-1 regret or the wrong rate."""
-    return any(lo > 0 for _, lo, _ in _paired(per, larger, settings).values())
+def _improves(paired: dict[str, tuple[float, float, float]]) -> bool:
+    """A larger budget is better on these anchors: the CI of (this - larger) (`_paired`) lies
+    above 0 for the top-1 regret or the wrong rate."""
+    return any(lo > 0 for _, lo, _ in paired.values())
 
 
-def _against_largest(
-    per: pd.DataFrame, largest: pd.DataFrame, settings: dict[str, Any]
-) -> dict[str, float]:
+def _against_largest(paired: dict[str, tuple[float, float, float]]) -> dict[str, float]:
     cells = {}
-    for key, (mean, lo, hi) in _paired(per, largest, settings).items():
+    for key, (mean, lo, hi) in paired.items():
         cells |= {f"{key}_minus_largest": mean, f"{key}_ci_low": lo, f"{key}_ci_high": hi}
     return cells
 
@@ -173,8 +171,11 @@ def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
     rows = []
     for budgets in per.values():
         for i, (entry, scores, anchors) in enumerate(budgets):
+            larger = budgets[i + 1 :]  # each pair's bootstrap once; the last is the largest
+            paired = [_paired(anchors, a, settings) for _, _, a in larger]
+            largest = paired[-1] if paired else _paired(anchors, anchors, settings)
             better = [
-                e["epochs"] for e, _, a in budgets[i + 1 :] if _improves(anchors, a, settings)
+                e["epochs"] for (e, _, _), p in zip(larger, paired, strict=True) if _improves(p)
             ]
             rows.append(
                 {
@@ -183,7 +184,7 @@ def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
                     "shipped": entry["model"] == "local",
                     "model_source": scores.schema.metadata[b"model_source"].decode(),
                     **metrics.useful_means(anchors, UNDERTRAINING_MEANS),
-                    **_against_largest(anchors, budgets[-1][2], settings),
+                    **_against_largest(largest),
                     "better_budgets": " ".join(map(str, better)),
                     "undertrained": bool(better),
                 }

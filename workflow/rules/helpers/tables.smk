@@ -32,10 +32,8 @@ def audited_files(entries):
 def undertraining_sweep(env):
     """(epochs, model) of one env's main predictor and of each sweep budget other than its own."""
     training = config["scales"][SCALE]["training"]
-    shipped = per_env(training["predictor_epochs"], env)
-    epochs = per_env(training["undertraining_epochs"], env)
-    sweep = [(e, f"local_ep{e}") for e in epochs if e != shipped]
-    return [(shipped, "local"), *sweep]
+    sweep = [(e, f"local_ep{e}") for e in swept_epochs(training, env)]
+    return [(per_env(training["predictor_epochs"], env), "local"), *sweep]
 
 
 def undertraining_entries(wildcards):
