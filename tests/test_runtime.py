@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -31,3 +33,22 @@ def test_cpu_sets_deterministic_torch() -> None:
     configure_torch(threads, "cpu")
     assert torch.are_deterministic_algorithms_enabled()
     assert os.environ["CUBLAS_WORKSPACE_CONFIG"] == ":4096:8"
+
+
+def test_deterministic_torch_does_not_load_the_compiler() -> None:
+    """The public switch imports torch._inductor and with it torch._dynamo (seconds per job);
+    ours sets the same deterministic mode without them, in a fresh process."""
+    code = (
+        "import sys, torch; from arcbench.runtime import configure_torch; configure_torch(1); "
+        "print(torch.are_deterministic_algorithms_enabled(), 'torch._dynamo' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["True", "False"]
+
+
+def test_a_loaded_compiler_gets_the_deterministic_flag() -> None:
+    import torch._inductor.config as inductor
+
+    inductor.deterministic = False
+    configure_torch(torch.get_num_threads(), "cpu")
+    assert inductor.deterministic is True

@@ -50,7 +50,14 @@ def configure_torch(threads: int, device: str = "cpu") -> None:
             f"{torch.__version__} sees none; set `device: cpu`"
         )
     torch.set_num_threads(threads)
-    torch.use_deterministic_algorithms(True)
+    # torch.use_deterministic_algorithms(True) is this call plus setting torch._inductor's
+    # `deterministic` flag, and that import pulls in torch._dynamo: 3.4 s of every torch job's
+    # start here, for a compiler nothing in ARC-Bench uses. A plug-in that has loaded inductor
+    # (to compile its model) gets the flag set as the public call would.
+    torch._C._set_deterministic_algorithms(True, warn_only=False)
+    inductor = sys.modules.get("torch._inductor.config")
+    if inductor is not None:
+        inductor.deterministic = True
     # Deterministic mode also NaN-fills every new tensor's memory, a debugging aid: 8.9% of a
     # predictor training step's CPU time (11,398 fills in 32 steps), and no result changes
     # without it (the trained weights are bit-identical; an op that read unset memory would

@@ -3,14 +3,17 @@ JSON writer."""
 
 from __future__ import annotations
 
+import ast
 import hashlib
+import re
 from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
 
+from arcbench.infra import tracing
 from arcbench.infra.errors import ArcbenchError
-from arcbench.infra.job import Job, job
+from arcbench.infra.job import Job, job, trace_before_imports
 from arcbench.infra.records import Records
 from arcbench.infra.store import Store, sha256_file
 
@@ -140,3 +143,38 @@ def test_numerics_use_the_configured_threads_not_the_cores_given(
         j.write_bytes("results/out.bin", b"x")
         assert j.threads == 2
     assert "2 threads (config) on 1 core(s)" in Path("logs/demo.log").read_text()
+
+
+def test_only_a_traced_rule_re_executes_before_its_imports(monkeypatch: pytest.MonkeyPatch) -> None:
+    calls: list[str] = []
+    monkeypatch.setattr(tracing, "ensure_traced", lambda: calls.append("traced"))
+    trace_before_imports(SimpleNamespace(params=_Named(trace=True)))
+    trace_before_imports(SimpleNamespace(params=_Named(code="abc")))
+    assert calls == ["traced"]
+
+
+WORKFLOW = Path(__file__).resolve().parents[2] / "workflow"
+
+
+def _traced_scripts() -> set[str]:
+    """The scripts of the rules that declare the param `trace=True` (a `use rule` inherits
+    its parent's script, which is listed by the parent)."""
+    scripts = set()
+    for rules in (WORKFLOW / "rules").glob("*.smk"):
+        for block in re.split(r"\n(?=(?:use )?rule )", rules.read_text()):
+            script = re.search(r'script:\s*"\.\./scripts/([^"]+)"', block)
+            if "trace=True" in block and script:
+                scripts.add(script.group(1))
+    return scripts
+
+
+def test_traced_scripts_re_execute_before_their_imports() -> None:
+    """Every traced rule's script calls `trace_before_imports(snakemake)` before it imports
+    anything but the job module, so nothing heavy is imported by the untraced first pass."""
+    scripts = _traced_scripts()
+    assert {"score.py", "closed_loop_episodes.py", "probe_features.py"} <= scripts
+    for name in sorted(scripts):
+        body = ast.parse((WORKFLOW / "scripts" / name).read_text()).body[1:]  # after the doc
+        first, call = body[0], body[1]
+        assert isinstance(first, ast.ImportFrom) and first.module == "arcbench.infra.job", name
+        assert ast.unparse(call) == "trace_before_imports(snakemake)", name

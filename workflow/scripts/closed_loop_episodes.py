@@ -1,10 +1,13 @@
 """Closed-loop episodes of one env x model (or planning plug-in): the CEM planner on the frozen
 world model, every configured replan interval k on paired episodes (arcbench.planning.study)."""
 
+from arcbench.infra.job import job, trace_before_imports
+
+trace_before_imports(snakemake)  # first: the imports below would otherwise run twice
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env
-from arcbench.infra.job import job
 from arcbench.models.plugins import planning_model
 from arcbench.planning.study import StudySpec, check_disjoint, episode_tables, run_study
 from arcbench.runtime import configure_torch

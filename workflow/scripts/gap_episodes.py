@@ -2,11 +2,14 @@
 fitted on the train prefixes) in the CEM loop, pure or mixed, or raw CEM
 (arcbench.planning.gap)."""
 
+from arcbench.infra.job import job, trace_before_imports
+
+trace_before_imports(snakemake)  # first: the imports below would otherwise run twice
+
 import numpy as np
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env
-from arcbench.infra.job import job
 from arcbench.models.world_model import load_world_model
 from arcbench.planning.action_probe import fit_probes
 from arcbench.planning.gap import GapSpec, gap_tables, run_gap

@@ -2,11 +2,14 @@
 (its displacement after each chunk), checked against the train costs
 (arcbench.planning.action_probe)."""
 
+from arcbench.infra.job import job, trace_before_imports
+
+trace_before_imports(snakemake)  # first: the imports below would otherwise run twice
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import env_factory
 from arcbench.formats import tables
-from arcbench.infra.job import job
 from arcbench.planning.action_probe import prefix_data
 
 with job(snakemake) as j:

@@ -1,11 +1,14 @@
 """Evaluate the selection once on the locked test split: test-split scores of the probe, the hard
 baseline and the negative control (no test costs are read), registered against the selection."""
 
+from arcbench.infra.job import job, trace_before_imports
+
+trace_before_imports(snakemake)  # first: the imports below would otherwise run twice
+
 import json
 from pathlib import Path
 
 from arcbench.formats import tables
-from arcbench.infra.job import job
 from arcbench.pools import locks
 from arcbench.probe import models as probe
 from arcbench.probe.pipeline import (

@@ -1,11 +1,14 @@
 """The frozen world model's latent differences |goal - predicted final latent| of every candidate
 of one pool: the features of the latent-ridge hard baseline (deployable: no costs read)."""
 
+from arcbench.infra.job import job, trace_before_imports
+
+trace_before_imports(snakemake)  # first: the imports below would otherwise run twice
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env
 from arcbench.formats import arrays, tables
-from arcbench.infra.job import job
 from arcbench.models import scorers
 from arcbench.models.world_model import load_world_model
 from arcbench.runtime import configure_torch

@@ -1,8 +1,11 @@
 """Choose the probe and the hard baseline on `val` (fitted on `train`); the selection and its
 hash. Reads train and val only."""
 
+from arcbench.infra.job import job, trace_before_imports
+
+trace_before_imports(snakemake)  # first: the imports below would otherwise run twice
+
 from arcbench.formats import tables
-from arcbench.infra.job import job
 from arcbench.probe import models as probe
 from arcbench.probe.pipeline import load, selection
 

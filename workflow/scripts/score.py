@@ -1,10 +1,13 @@
 """Score one pool with one world model or plug-in: a long-format score table per objective."""
 
+from arcbench.infra.job import job, trace_before_imports
+
+trace_before_imports(snakemake)  # first: the imports below would otherwise run twice
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env
 from arcbench.formats import tables
-from arcbench.infra.job import job
 from arcbench.infra.store import sha256_file
 from arcbench.models import scorers
 from arcbench.models.plugin_specs import PluginSpec

@@ -162,6 +162,14 @@ def _file_entry(path: str, sha: str | None = None) -> dict[str, Any]:
     return {"path": path, "sha256": sha or sha256_file(path), "size": os.path.getsize(path)}
 
 
+def trace_before_imports(smk: Any) -> None:
+    """Re-execute a rule with the param `trace: True` under strace now. A traced rule's script
+    calls this before its other imports: the untraced first pass would otherwise import torch,
+    the simulators and the package for nothing before `job` re-executes it (3-5 s a job)."""
+    if dict(smk.params.items()).get("trace"):
+        tracing.ensure_traced()  # returns at once in the traced process
+
+
 @contextlib.contextmanager
 def job(smk: Any) -> Iterator[Job]:
     """Run a rule's body as a recorded job; its log gets stdout, stderr and tqdm bars.
@@ -174,9 +182,8 @@ def job(smk: Any) -> Iterator[Job]:
     """
     from arcbench.runtime import configure_threads
 
+    trace_before_imports(smk)  # a no-op when the script did so, as traced scripts do
     current = Job.from_snakemake(smk)
-    if current.params.get("trace"):
-        tracing.ensure_traced()  # re-executes this process under strace; returns once traced
     trace = tracing.active()
     try:
         configure_threads(current.threads)
