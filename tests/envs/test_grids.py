@@ -11,7 +11,14 @@ import pyarrow.parquet as pq
 import pytest
 
 from arcbench.envs.grids import GridEnv, make, refine
-from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances, four_rooms, parse_layout
+from arcbench.envs.mazes import (
+    U_MAZE,
+    UNREACHABLE,
+    bfs_distances,
+    bfs_distances_many,
+    four_rooms,
+    parse_layout,
+)
 from arcbench.envs.registry import env_factory
 from arcbench.formats import tables
 from arcbench.pools.candidates import env_settings, make_pool, spec_from_config
@@ -100,6 +107,19 @@ def test_bfs_distances_match_a_queue_search_on_random_layouts() -> None:
         for cell, moves in (_bfs(free, goal) if free[goal] else {}).items():
             expected[cell] = moves
         np.testing.assert_array_equal(bfs_distances(free, goal), expected)
+
+
+def test_many_goals_in_one_search_equal_one_search_each() -> None:
+    """One call over goals on walls and in separate pockets fills each goal's own row."""
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        free = rng.random((int(rng.integers(3, 12)), int(rng.integers(3, 12)))) < 0.65
+        goals = [
+            (int(rng.integers(free.shape[0])), int(rng.integers(free.shape[1]))) for _ in "abcde"
+        ]
+        many = bfs_distances_many(free, goals)
+        for goal, row in zip(goals, many, strict=True):
+            np.testing.assert_array_equal(row, bfs_distances(free, goal))
 
 
 def _crosses(free: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:

@@ -24,10 +24,7 @@ with job(snakemake) as j:
     test = load(snakemake.input, "test")
     split_sha = locks.split_hash(snakemake.input.test_anchors, snakemake.input.test_candidates)
     registered = locks.evaluate_once(
-        j.store.root / "evaluations",
-        snakemake.wildcards.env,
-        split_sha,
-        chosen["selection_sha256"],
+        j.store.root / "evaluations", snakemake.wildcards.env, split_sha, chosen["selection_sha256"]
     )
     print(f"test evaluation registered: {registered}")
     out = evaluation(

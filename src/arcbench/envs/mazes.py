@@ -68,10 +68,10 @@ def bfs_distances_many(free: np.ndarray, goals: Sequence[tuple[int, int]]) -> np
     graph, index = _free_graph(free.shape, free.tobytes())
     nodes = [index[goals[i]] for i in sources]
     moves = shortest_path(graph, directed=True, unweighted=True, indices=nodes)
-    cells, flat = np.flatnonzero(free.ravel()), dist.reshape(len(goals), -1)
-    for i, row in zip(sources, moves, strict=True):
-        reached = np.isfinite(row)
-        flat[i, cells[reached]] = row[reached].astype(np.int64)
+    reached = np.isfinite(moves)  # [sources, free cells]; a goal's own component only
+    block = np.full(moves.shape, UNREACHABLE, dtype=np.int64)
+    block[reached] = moves[reached].astype(np.int64)
+    dist.reshape(len(goals), -1)[np.array(sources)[:, None], np.flatnonzero(free.ravel())] = block
     return dist
 
 
