@@ -9,6 +9,7 @@ import re
 from pathlib import Path
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from arcbench.infra import tracing
@@ -178,3 +179,19 @@ def test_traced_scripts_re_execute_before_their_imports() -> None:
         first, call = body[0], body[1]
         assert isinstance(first, ast.ImportFrom) and first.module == "arcbench.infra.job", name
         assert ast.unparse(call) == "trace_before_imports(snakemake)", name
+
+
+def test_kept_units_outlive_a_failed_job_and_go_when_it_succeeds(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("in.txt").write_text("input")
+    with pytest.raises(RuntimeError, match="stopped"), job(_smk(tmp_path)) as j:
+        j.resume().save("episode0", {"x": np.arange(3)})
+        raise RuntimeError("stopped")
+    folder = j.resume().folder
+    assert folder.parent == tmp_path / "store" / "resume" and (folder / "episode0.npz").is_file()
+    with job(_smk(tmp_path)) as j:
+        assert j.resume().folder == folder and j.resume().load("episode0") is not None
+        j.write_bytes("results/out.bin", b"output")
+    assert not folder.exists()

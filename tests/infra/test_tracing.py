@@ -83,6 +83,19 @@ def test_resolve_maps_results_files_and_store_objects_to_artifacts(tmp_path: Pat
     assert [e["via"] for e in own][:1] == ["workdir"] and "store" not in [e["via"] for e in own]
 
 
+def test_only_the_jobs_own_kept_units_are_left_out(tmp_path: Path) -> None:
+    store = Store(tmp_path / "store")
+    mine, theirs = store.root / "resume" / "mine", store.root / "resume" / "theirs"
+    for folder in (mine, theirs):
+        folder.mkdir(parents=True)
+        (folder / "u.npz").write_bytes(b"units")
+    places = tracing.Places(tmp_path, store, resumed=(mine,))
+    entries = tracing.resolve([str(mine / "u.npz"), str(theirs / "u.npz")], places, lambda s: [])
+    assert [(e["path"], e["role"]) for e in entries] == [
+        ("store:resume/theirs/u.npz", "store-other")
+    ]
+
+
 def test_missing_strace_is_a_clear_error(tmp_path: Path, monkeypatch) -> None:
     monkeypatch.delenv(tracing.TRACE_ENV, raising=False)
     monkeypatch.setenv("PATH", str(tmp_path))

@@ -20,7 +20,7 @@ with job(snakemake) as j:
     model = planning_model(snakemake.input, p.settings)  # built-in, or a plug-in
     env = make_env(spec.env, p.env_settings)
     with tqdm(total=len(spec.runs()), desc=f"{spec.env} episodes", mininterval=5.0) as bar:
-        done = run_study(model, env, spec, p.seed, bar.update)
+        done = run_study(model, env, spec, p.seed, bar.update, j.resume())
     env.close()
     table, trajectories = episode_tables(spec.env, snakemake.wildcards.model, done)
     j.write_bytes(snakemake.output.episodes, table)

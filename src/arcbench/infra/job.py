@@ -30,6 +30,8 @@ from arcbench.infra.environment import (
 from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.logcapture import capture_log
 from arcbench.infra.records import RECORD_SCHEMA, Records
+from arcbench.infra.resume import FOLDER as RESUME_FOLDER
+from arcbench.infra.resume import Resume, identity
 from arcbench.infra.store import Store, resolve_root, sha256_file
 
 # the code a job may read: the arcbench package and the checkout's workflow (scripts, rules,
@@ -57,6 +59,7 @@ class Job:
     extra: dict[str, Any] = field(default_factory=dict)
     _written: dict[str, str] = field(default_factory=dict)
     _start: str = field(default_factory=now)
+    _resume: Resume | None = None
 
     @classmethod
     def from_snakemake(cls, smk: Any) -> Job:
@@ -111,6 +114,14 @@ class Job:
             )
         return key
 
+    def resume(self) -> Resume:
+        """The units an earlier, stopped run of this very job finished (see infra.resume); the
+        job keeps its own there as it goes, and they are removed when it succeeds."""
+        if self._resume is None:
+            key = identity(self.rule, self.wildcards, self.params, self.inputs)
+            self._resume = Resume(self.store.root / RESUME_FOLDER / key)
+        return self._resume
+
     # finishing
     def opened(self, trace: Path) -> list[dict[str, Any]]:
         """Every file the job body opened, from its OS-level trace (see tracing), classified.
@@ -120,7 +131,8 @@ class Job:
         paths = tracing.read_opens(trace)
         own = set(self.outputs) | set(self._written.values())
         plugin = tuple(Path(p) for p in self.params.get("plugin_code") or ())  # its sources
-        places = tracing.Places(Path.cwd(), self.store, code=CODE + plugin)
+        own_units = () if self._resume is None else (self._resume.folder,)
+        places = tracing.Places(Path.cwd(), self.store, code=CODE + plugin, resumed=own_units)
         entries = tracing.resolve(paths, places, Records(self.store).producers, own)
         plain = ("system", "code", "store-internal")
         self.extra["opened_recognised"] = {k: sum(e["role"] == k for e in entries) for k in plain}
@@ -194,6 +206,8 @@ def job(smk: Any) -> Iterator[Job]:
                 if trace is not None:
                     current.extra["opened"] = current.opened(trace)
                 current.finish()
+                if current._resume is not None:
+                    current._resume.clear()
             except BaseException:
                 for out in current.outputs:
                     with contextlib.suppress(FileNotFoundError):

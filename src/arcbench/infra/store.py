@@ -5,6 +5,8 @@ Layout under the root (default `.arcbench/store`, `ARCBENCH_STORE` overrides):
     objects/sha256/ab/<hex>   read-only objects (0444)
     tmp/                      in-flight writes, on the same filesystem so `os.replace` is atomic
     quarantine/               objects that failed `verify`, moved aside and never deleted
+    resume/<job identity>/    units a stopped long job finished, for its rerun (infra.resume);
+                              removed when that job succeeds, never by `gc`
     lock                      flock: shared while putting, exclusive while sweeping
 
 Writers need no coordination beyond the shared lock: an object's name is its content, so two

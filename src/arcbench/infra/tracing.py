@@ -117,11 +117,14 @@ ALWAYS_ALLOWED = frozenset({"system", "code", "store-internal", "external"})
 class Places:
     """The folders a trace is read against: the job's working directory, the store, the temp
     dir and the code (the package and the workflow). Anything a job opens inside the working
-    directory, the store or the temp dir must be a known artifact or a known place."""
+    directory, the store or the temp dir must be a known artifact or a known place. `resumed`:
+    the job's own folders of resumed work (infra.resume): its earlier run's units, computed
+    from the same inputs by the same code, are not a read of anyone else's bytes."""
 
     workdir: Path
     store: Store
     code: tuple[Path, ...] = ()
+    resumed: tuple[Path, ...] = ()
     temp: Path = field(default_factory=lambda: Path(tempfile.gettempdir()).resolve())
     system: tuple[Path, ...] = field(default_factory=lambda: _system_dirs())
 
@@ -164,6 +167,8 @@ def _place(path: Path, places: Places, own: set[str]) -> str | None:
     store_root = places.store.root.resolve()
     if _under(path, places.system):
         return "system"
+    if _under(path, places.resumed):
+        return None  # the job's own resumed units: left out like its outputs' temp files
     if path.is_relative_to(store_root):
         rel = path.relative_to(store_root).parts
         if rel[:1] == ("evaluations",):
@@ -193,7 +198,12 @@ def resolve(
     audit can recognise copied bytes). The job's own outputs (read back when they are stored;
     `own` holds their paths and hashes) are left out, as are directories."""
     workdir, objects = places.workdir.resolve(), (places.store.root / "objects").resolve()
-    places = replace(places, workdir=workdir, code=tuple(p.resolve() for p in places.code))
+    places = replace(
+        places,
+        workdir=workdir,
+        code=tuple(p.resolve() for p in places.code),
+        resumed=tuple(p.resolve() for p in places.resumed),
+    )
     own = set(own)
     entries: list[dict[str, Any]] = []
     for raw in paths:

@@ -39,6 +39,32 @@ class Episode:
     plans: int
     planner_queries: int
 
+    def as_arrays(self) -> dict[str, np.ndarray]:
+        """Every field as an array, for a stopped job's kept units (infra.resume); exact:
+        float64 and integer arrays round-trip bit for bit."""
+        scalars = (self.success, self.final_cost, self.plans, self.planner_queries)
+        return {
+            "states": self.states,
+            "actions": self.actions,
+            "plan_steps": np.asarray(self.plan_steps, dtype=np.int64),
+            "success": np.asarray(scalars[0]),
+            "final_cost": np.asarray(scalars[1], dtype=np.float64),
+            "plans": np.asarray(scalars[2], dtype=np.int64),
+            "planner_queries": np.asarray(scalars[3], dtype=np.int64),
+        }
+
+    @classmethod
+    def from_arrays(cls, kept: dict[str, np.ndarray]) -> Episode:
+        return cls(
+            states=kept["states"],
+            actions=kept["actions"],
+            plan_steps=tuple(int(n) for n in kept["plan_steps"]),
+            success=bool(kept["success"]),
+            final_cost=float(kept["final_cost"]),
+            plans=int(kept["plans"]),
+            planner_queries=int(kept["planner_queries"]),
+        )
+
 
 def noise_seed(seed: int, episode: int, plan_index: int) -> int:
     """The seed of one plan's torch.Generator: its own stream per (seed, episode, plan), so a

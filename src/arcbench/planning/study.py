@@ -18,6 +18,7 @@ import numpy as np
 from arcbench import runtime
 from arcbench.envs.base import Anchor, Env
 from arcbench.formats import arrays, tables
+from arcbench.infra.resume import Resume
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig, PlanningError
 from arcbench.planning.episodes import Episode, replay, run_episode
@@ -83,19 +84,30 @@ def run_study(
     spec: StudySpec,
     root_seed: int,
     progress: Callable[[int], object] | None = None,
+    resume: Resume | None = None,
 ) -> list[tuple[int, int, int, Anchor, Episode]]:
-    """Every episode of the study as (seed, episode, k, anchor, result)."""
+    """Every episode of the study as (seed, episode, k, anchor, result). With `resume`, each
+    episode is kept as it finishes and one an earlier, stopped run of the job kept is read back
+    instead of run again: an episode depends on nothing but its own seed, episode and k."""
     anchors = {
         (seed, i): episode_anchor(env, root_seed, seed, i, spec.steps)
         for seed in spec.seeds
         for i in range(spec.episodes)
     }
+    if resume is not None and resume.kept():
+        print(f"resuming: {resume.kept()} of {len(spec.runs())} episodes kept in {resume.folder}")
     done = []
     for seed, episode, k in spec.runs():
-        anchor = anchors[(seed, episode)]
-        result = run_episode(
-            model, env, anchor, k, spec.planner, spec.steps, spec.objective, seed, episode
-        )
+        anchor, unit = anchors[(seed, episode)], f"seed{seed}_episode{episode}_k{k}"
+        kept = resume.load(unit) if resume is not None else None
+        if kept is not None:
+            result = Episode.from_arrays(kept)
+        else:
+            result = run_episode(
+                model, env, anchor, k, spec.planner, spec.steps, spec.objective, seed, episode
+            )
+            if resume is not None:
+                resume.save(unit, result.as_arrays())
         done.append((seed, episode, k, anchor, result))
         if progress is not None:
             progress(1)
