@@ -18,6 +18,7 @@ log says so.
 
 from __future__ import annotations
 
+import encodings.cp437  # noqa: F401 - see below
 import hashlib
 import io
 import json
@@ -32,6 +33,9 @@ from arcbench.infra.atomicio import atomic_write_bytes
 from arcbench.infra.store import sha256_file
 
 FOLDER = "resume"
+# Reading a unit back makes zipfile load the cp437 codec (member names), so a resumed job would
+# open one interpreter file that a fresh one does not, and the trace's count of them, which the
+# leakage report shows, would differ. Imported here, both runs open the same files.
 
 
 def identity(
