@@ -36,4 +36,5 @@ set-resources:
   cadence_episodes: {mem_mb: 16000, runtime: 1440}
   vjepa_masking: {mem_mb: 16000, runtime: 1440}
   gap_episodes: {mem_mb: 8000, runtime: 480}
+  planning_diagnosis: {mem_mb: 8000, runtime: 240} # Push-T at paper scale: 55 min on one CPU core
   candidate_costs: {runtime: 240}
