@@ -42,15 +42,14 @@ class Episode:
     def as_arrays(self) -> dict[str, np.ndarray]:
         """Every field as an array, for a stopped job's kept units (infra.resume); exact:
         float64 and integer arrays round-trip bit for bit."""
-        scalars = (self.success, self.final_cost, self.plans, self.planner_queries)
         return {
             "states": self.states,
             "actions": self.actions,
             "plan_steps": np.asarray(self.plan_steps, dtype=np.int64),
-            "success": np.asarray(scalars[0]),
-            "final_cost": np.asarray(scalars[1], dtype=np.float64),
-            "plans": np.asarray(scalars[2], dtype=np.int64),
-            "planner_queries": np.asarray(scalars[3], dtype=np.int64),
+            "success": np.asarray(self.success),
+            "final_cost": np.asarray(self.final_cost, dtype=np.float64),
+            "plans": np.asarray(self.plans, dtype=np.int64),
+            "planner_queries": np.asarray(self.planner_queries, dtype=np.int64),
         }
 
     @classmethod

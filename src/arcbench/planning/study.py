@@ -94,8 +94,9 @@ def run_study(
         for seed in spec.seeds
         for i in range(spec.episodes)
     }
-    if resume is not None and resume.kept():
-        print(f"resuming: {resume.kept()} of {len(spec.runs())} episodes kept in {resume.folder}")
+    kept_before = resume.kept() if resume is not None else 0
+    if kept_before:
+        print(f"resuming: {kept_before} of {len(spec.runs())} episodes kept in {resume.folder}")
     done = []
     for seed, episode, k in spec.runs():
         anchor, unit = anchors[(seed, episode)], f"seed{seed}_episode{episode}_k{k}"
