@@ -28,9 +28,15 @@ def fake_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     (pkg / "infra" / "store.py").write_text("from arcbench.audit import unused\n")
     (pkg / "audit" / "unused.py").write_text("")
     monkeypatch.setattr(fp, "PACKAGE_DIR", pkg)
-    fp.code_fingerprint.cache_clear()
+    _forget()
     yield pkg
-    fp.code_fingerprint.cache_clear()
+    _forget()
+
+
+def _forget() -> None:
+    """A fresh process: the fingerprint caches what it parsed, as one Snakemake run may."""
+    for cached in (fp.code_fingerprint, fp.module_file, fp._imported_modules):
+        cached.cache_clear()
 
 
 def _script(tmp_path: Path, body: str) -> str:
@@ -60,7 +66,7 @@ def test_fingerprint_changes_with_imported_code_only(tmp_path: Path, fake_packag
     script = _script(tmp_path, "from arcbench.envs import wall\nimport arcbench.infra.store\n")
 
     def fresh() -> str:
-        fp.code_fingerprint.cache_clear()
+        _forget()
         return fp.code_fingerprint(script)
 
     base = fresh()

@@ -37,8 +37,12 @@ def is_infrastructure(name: str) -> bool:
     return name == "arcbench.infra" or name.startswith("arcbench.infra.") or name in FRONT_ENDS
 
 
+@cache
 def module_file(name: str) -> Path | None:
-    """Source file of an `arcbench` module or package, or None if there is no such module."""
+    """Source file of an `arcbench` module or package, or None if there is no such module.
+
+    Cached, like `_imported_modules`: one Snakemake process asks for the same modules once per
+    rule script, and the files do not change while it builds its DAG."""
     parts = name.split(".")
     if parts[0] != PACKAGE:
         return None
@@ -50,8 +54,12 @@ def module_file(name: str) -> Path | None:
     return None
 
 
-def _imported_modules(source: Path, module: str | None) -> set[str]:
-    """`arcbench` modules imported by one file (including parent packages that import runs)."""
+@cache
+def _imported_modules(source: Path, module: str | None) -> frozenset[str]:
+    """`arcbench` modules imported by one file (including parent packages that import runs).
+
+    Cached: every rule script's closure walks most of the package, and parsing each module once
+    per Snakemake process instead of once per script halves a dry run of the DAG."""
     tree = ast.parse(source.read_text(), filename=str(source))
     package = (
         module if source.name == "__init__.py" else (module.rpartition(".")[0] if module else None)
@@ -77,7 +85,7 @@ def _imported_modules(source: Path, module: str | None) -> set[str]:
                 candidate = ".".join(parts[:i])
                 if module_file(candidate) is not None:
                     found.add(candidate)
-    return found
+    return frozenset(found)
 
 
 def imported_closure(script: str | os.PathLike[str], *extra_modules: str) -> list[str]:
