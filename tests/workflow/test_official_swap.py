@@ -2,7 +2,8 @@
 released backbone's file is built here in its released layout (DINOv2's `dinov2_vits14`, the
 V-JEPA `encoder` entries with `module.backbone.` keys) at the released widths and one block, the
 DAG fetches it by SHA-256, trains a DINO-WM predictor on its frozen latents (one block, narrow
-heads and MLP; its token width is the encoder's, as the release's V-JEPA world-model configs),
+heads and MLP; its token width is the encoder's, as the release's V-JEPA world-model configs)
+on frames of 8 x 8 patches (the released 16 x 16 grid is a config value that only costs time),
 scores a one-anchor pool per env (its lock issued here, as a user would), runs the cadence
 episodes and builds both tables through the same rules as the local stand-ins."""
 
@@ -52,8 +53,15 @@ def _overlay(upstream: Path, locks: Path) -> dict:
         "checkpoints": checkpoints,
         "official": {
             "swap": {
+                "image_size": 8 * 14,
                 "predictor": {"depth": 1, "num_heads": 2, "mlp_dim": 64},
-                "backbones": {name: {"depth": 1} for name in WIDTHS},
+                "backbones": {
+                    name: {
+                        "depth": 1,
+                        **({} if name == "dinov2_vits14" else {"input_size": 8 * 16}),
+                    }
+                    for name in WIDTHS
+                },
             }
         },
         "local_models": {"predictor_batch": 4},
@@ -108,7 +116,7 @@ def test_released_backbones_run_tables_3_and_7_through_the_local_rules(tmp_path:
         assert table.num_rows == 32 and table.column("score").null_count == 0
         # the trained predictor is in the released DINO-WM layout at the encoder's width
         parts = load_file(wf.workdir / f"results/models/pusht/swap/{name}/predictor.pth")
-        assert parts["predictor"]["pos_embedding"].shape == (1, 4 * 256, width + 20 + 10)
+        assert parts["predictor"]["pos_embedding"].shape == (1, 4 * 64, width + 20 + 10)
         assert parts["action_encoder"]["patch_embed.weight"].shape == (10, 10, 1)
         assert parts["arch"]["encoder"]["family"] == (
             "dinov2" if name == "dinov2_vits14" else "vjepa"

@@ -51,14 +51,15 @@ def test_selection_does_not_change_when_test_costs_do(smoke: Workflow, tmp_path:
     )
     selection = wf.workdir / "results/probe/wall/selection.json"
     before = sha256_file(selection)
-    wf.snakemake("--forcerun", "probe_select", str(selection.relative_to(wf.workdir)))
+    # the target before --forcerun, which takes every argument after it as a rule or file to force
+    wf.snakemake(str(selection.relative_to(wf.workdir)), "--forcerun", "probe_select")
     assert sha256_file(selection) == before
 
 
 def test_a_second_selection_against_the_locked_split_fails(smoke: Workflow, tmp_path: Path) -> None:
     wf = _copy(smoke, tmp_path)
     target = "results/scores/wall/test/probe/probe.parquet"
-    wf.snakemake("--forcerun", "probe_evaluate", target)  # the same selection again: passes
+    wf.snakemake(target, "--forcerun", "probe_evaluate")  # the same selection again: passes
     # every probe spec changes (overlays merge into config.yaml), so any selection differs
     grid = {"extra_trees": {"n_estimators": [7], "min_samples_leaf": [1]}, "knn": {"k": [2]}}
     overlay = {**wf.overlay, "probe": {"grid": grid}}
