@@ -69,8 +69,9 @@ class Workflow:
         path.write_text(yaml.safe_dump({"store": str(self.store), **self.overlay}))
         return path
 
-    def snakemake(self, *args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
-        cmd = [
+    def command(self, *args: str) -> list[str]:
+        """The Snakemake command line for this working directory, its overlay and 2 cores."""
+        return [
             str(BIN / "snakemake"),
             "-s", str(self.repo / "Snakefile"),
             "--directory", str(self.workdir),
@@ -78,6 +79,9 @@ class Workflow:
             "--cores", "2",
             *args,
         ]  # fmt: skip
+
+    def snakemake(self, *args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
+        cmd = self.command(*args)
         proc = subprocess.run(cmd, capture_output=True, text=True, env=self.env)
         if check and proc.returncode != 0:
             raise AssertionError(
@@ -132,9 +136,40 @@ def make_checkpoint_source(folder: Path, size: int = 300_000) -> tuple[Path, str
 SMOKE_TARGETS = ("all", "resources/checkpoints/local_test.pth")
 
 
-@pytest.fixture(scope="session")
-def smoke(tmp_path_factory: pytest.TempPathFactory) -> Workflow:
-    """The smoke-scale DAG, built once per session, from a private copy of the repository."""
+@dataclass
+class SmokeBuild:
+    """The smoke build running in the background: its workflow, process and output files."""
+
+    wf: Workflow
+    proc: subprocess.Popen[bytes]
+    stdout: Path
+    stderr: Path
+
+    def wait(self) -> Workflow:
+        """The built workflow, once Snakemake has finished; its output if it failed."""
+        if self.proc.wait() != 0:
+            raise AssertionError(
+                f"the smoke build failed:\n{self.stdout.read_text()}\n{self.stderr.read_text()}"
+            )
+        return self.wf
+
+    def stop(self) -> None:
+        """Stop a build that no test waited for (the session ended early)."""
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            self.proc.wait()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def smoke_build(
+    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
+) -> Iterator[SmokeBuild | None]:
+    """Starts the smoke-scale DAG with the session when a collected test needs it, from a private
+    copy of the repository. It runs beside the tests before the first smoke test, which mostly
+    use one of the two cores; `smoke` waits for it."""
+    if not any("smoke" in item.fixturenames for item in request.session.items):
+        yield None
+        return
     base = tmp_path_factory.mktemp("smoke")
     source, sha = make_checkpoint_source(base / "upstream")
     wf = Workflow(
@@ -146,8 +181,21 @@ def smoke(tmp_path_factory: pytest.TempPathFactory) -> Workflow:
         },
     )
     wf.workdir.mkdir()
-    wf.snakemake(*SMOKE_TARGETS)
-    return wf
+    out, err = base / "build.stdout", base / "build.stderr"
+    with out.open("wb") as stdout, err.open("wb") as stderr:
+        proc = subprocess.Popen(
+            wf.command(*SMOKE_TARGETS), stdout=stdout, stderr=stderr, env=wf.env
+        )
+    build = SmokeBuild(wf, proc, out, err)
+    yield build
+    build.stop()
+
+
+@pytest.fixture(scope="session")
+def smoke(smoke_build: SmokeBuild | None) -> Workflow:
+    """The smoke-scale DAG, built once per session (started by `smoke_build`)."""
+    assert smoke_build is not None, "smoke_build starts the build for every test that uses it"
+    return smoke_build.wait()
 
 
 # -- a local HTTP server ------------------------------------------------------------------------
