@@ -48,7 +48,9 @@ def build(name: str, img_size: int | None = None) -> VJepaEncoder:
     config = VARIANTS[name]
     if img_size is not None:
         config = type(config)(**{**config.as_dict(), "img_size": img_size})
-    model = VJepaEncoder(config).eval()
+    with torch.device("meta"):  # no default init: the recipe writes every entry
+        model = VJepaEncoder(config)
+    model = model.to_empty(device="cpu").eval()
     recipe(model, int(parity(name)["seed"]))
     return model
 

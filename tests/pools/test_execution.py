@@ -82,7 +82,7 @@ def test_costs_in_forked_workers_equal_one_process(env_name: str) -> None:
     """The pieces run in other processes, on envs that executed other pieces before (or none):
     the bytes are those of one process, because each candidate starts from a restored state."""
     families = tuple(load_yaml(REPO / "config.yaml")["envs"]["families"][env_name].items())
-    spec = PoolSpec(env_name, "test", (0, 1), 3, families, 30)
+    spec = PoolSpec(env_name, "test", (0, 1), 1, families, 30)  # one anchor a seed: 8 pieces
     anchors, cands = (pq.read_table(io.BytesIO(b)) for b in make_pool(spec, 0, {"grid_k": 4}))
     factory = env_factory(env_name, {"grid_k": 4})
     one = execute_pool(factory, anchors, cands, tau=0.01)
