@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -154,9 +155,10 @@ class SmokeBuild:
         return self.wf
 
     def stop(self) -> None:
-        """Stop a build that no test waited for (the session ended early)."""
+        """Stop a build that no test waited for (the session ended early, e.g. on Ctrl-C): SIGINT,
+        on which Snakemake kills its running jobs (on SIGTERM it would let them finish first)."""
         if self.proc.poll() is None:
-            self.proc.terminate()
+            self.proc.send_signal(signal.SIGINT)
             self.proc.wait()
 
 
