@@ -214,7 +214,7 @@ scales:
     closed_loop: {seeds: [100, 101], episodes: {pointmaze: 1, pusht: 1, wall: 1, metaworld: 1}, sweep_ks: [1, 6], confirm_ks: [1, 6], planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}, diagnosis: {episodes: 1, planner: {iterations: 3, samples: 12, elites: 3, horizon: 6}}}
     cadence: {seeds: [200, 201], episodes: {pusht: 1, metaworld: 1}, planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}}
     gap: {episodes: {raw: 1, mix25: 1, mix50: 1, probe: 1}} # per closed-loop seed
-    training: {encoder_steps: 20, predictor_epochs: 1, undertraining_epochs: [2]}
+    training: {encoder_steps: 5, predictor_epochs: 1, undertraining_epochs: [2]} # plumbing, not learning: each step ~0.85 s
     pools:
       pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
       wall: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}

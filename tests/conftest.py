@@ -162,16 +162,8 @@ class SmokeBuild:
             self.proc.wait()
 
 
-@pytest.fixture(scope="session", autouse=True)
-def smoke_build(
-    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
-) -> Iterator[SmokeBuild | None]:
-    """Starts the smoke-scale DAG with the session when a collected test needs it, from a private
-    copy of the repository, so that it runs beside the unit tests before the first smoke test
-    (both took 14.0 min together on 2 cores, 15.5 one after the other); `smoke` waits for it."""
-    if not any("smoke" in item.fixturenames for item in request.session.items):
-        yield None
-        return
+def start_smoke_build(tmp_path_factory: pytest.TempPathFactory) -> SmokeBuild:
+    """Start the smoke-scale DAG in the background, from a private copy of the repository."""
     base = tmp_path_factory.mktemp("smoke")
     source, sha = make_checkpoint_source(base / "upstream")
     wf = Workflow(
@@ -188,16 +180,58 @@ def smoke_build(
         proc = subprocess.Popen(
             wf.command(*SMOKE_TARGETS), stdout=stdout, stderr=stderr, env=wf.env
         )
-    build = SmokeBuild(wf, proc, out, err)
+    return SmokeBuild(wf, proc, out, err)
+
+
+# The tests that share one session resource run in one pytest-xdist group (`make test` runs
+# `-n 2 --dist loadgroup`): every user of the smoke build (tests that run Snakemake in its
+# working directory or edit its repository copy must not overlap), and of the SLURM cluster
+# (one per machine: its daemons listen on fixed ports).
+SERIAL_FIXTURES = ("smoke", "slurm_cluster")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Put the users of the shared build and cluster in one xdist group. xdist hands out the
+    largest group first (its default `--loadscope-reorder`), so one worker starts the smoke build
+    at once and runs its tests in order, while the other runs everything else."""
+    for item in items:
+        if any(name in item.fixturenames for name in SERIAL_FIXTURES):
+            item.add_marker(pytest.mark.xdist_group("serial"))
+
+
+def in_xdist_worker() -> bool:
+    return "PYTEST_XDIST_WORKER" in os.environ
+
+
+@pytest.fixture(scope="session", autouse=True)
+def smoke_build(
+    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
+) -> Iterator[SmokeBuild | None]:
+    """In a single-process session, starts the smoke build with the session when a collected
+    test needs it, so that it runs beside the unit tests before the first smoke test (both took
+    14.0 min together on 2 cores, 15.5 one after the other). Under xdist every worker collects
+    every test, so this would start one build per worker: there `smoke` starts it, on the one
+    worker that runs the serial group, and the other worker's tests run beside it."""
+    wanted = any("smoke" in item.fixturenames for item in request.session.items)
+    if not wanted or in_xdist_worker():
+        yield None
+        return
+    build = start_smoke_build(tmp_path_factory)
     yield build
     build.stop()
 
 
 @pytest.fixture(scope="session")
-def smoke(smoke_build: SmokeBuild | None) -> Workflow:
-    """The smoke-scale DAG, built once per session (started by `smoke_build`)."""
-    assert smoke_build is not None, "smoke_build starts the build for every test that uses it"
-    return smoke_build.wait()
+def smoke(
+    smoke_build: SmokeBuild | None, tmp_path_factory: pytest.TempPathFactory
+) -> Iterator[Workflow]:
+    """The smoke-scale DAG, built once per session (started by `smoke_build`, or here)."""
+    build = smoke_build or start_smoke_build(tmp_path_factory)
+    try:
+        yield build.wait()
+    finally:
+        if smoke_build is None:
+            build.stop()
 
 
 # -- a local HTTP server ------------------------------------------------------------------------
