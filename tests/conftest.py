@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
@@ -145,10 +146,13 @@ class SmokeBuild:
     proc: subprocess.Popen[bytes]
     stdout: Path
     stderr: Path
+    done: Path  # created when the build has ended, for the other xdist worker
 
     def wait(self) -> Workflow:
         """The built workflow, once Snakemake has finished; its output if it failed."""
-        if self.proc.wait() != 0:
+        returncode = self.proc.wait()
+        self.done.touch()
+        if returncode != 0:
             raise AssertionError(
                 f"the smoke build failed:\n{self.stdout.read_text()}\n{self.stderr.read_text()}"
             )
@@ -160,6 +164,7 @@ class SmokeBuild:
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGINT)
             self.proc.wait()
+        self.done.touch()
 
 
 def start_smoke_build(tmp_path_factory: pytest.TempPathFactory) -> SmokeBuild:
@@ -180,7 +185,7 @@ def start_smoke_build(tmp_path_factory: pytest.TempPathFactory) -> SmokeBuild:
         proc = subprocess.Popen(
             wf.command(*SMOKE_TARGETS), stdout=stdout, stderr=stderr, env=wf.env
         )
-    return SmokeBuild(wf, proc, out, err)
+    return SmokeBuild(wf, proc, out, err, shared_temp(tmp_path_factory) / SMOKE_DONE)
 
 
 # The tests that share one session resource run in one pytest-xdist group (`make test` runs
@@ -201,6 +206,16 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 
 def in_xdist_worker() -> bool:
     return "PYTEST_XDIST_WORKER" in os.environ
+
+
+def shared_temp(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The folder every xdist worker of this session sees (a single process's base temp)."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if in_xdist_worker() else base
+
+
+SMOKE_DONE = "smoke-build.done"
+WORKFLOW_TESTS = Path(__file__).parent / "workflow"
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -232,6 +247,26 @@ def smoke(
     finally:
         if smoke_build is None:
             build.stop()
+
+
+@pytest.fixture(autouse=True)
+def dag_builds_after_the_smoke_build(
+    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    """Under xdist, a DAG test with a build of its own (tests/workflow, no `smoke`) starts once
+    the smoke build has ended. Both are CPU-bound: run beside it they slow the build that every
+    smoke test waits for, while after it they fill the core that the smoke tests, one after
+    another on the other worker, leave idle."""
+    if not in_xdist_worker() or "smoke" in request.fixturenames:
+        return
+    if not request.node.path.is_relative_to(WORKFLOW_TESTS):
+        return
+    if not any("smoke" in item.fixturenames for item in request.session.items):
+        return  # no smoke test selected: no build to wait for
+    done = shared_temp(tmp_path_factory) / SMOKE_DONE
+    deadline = time.monotonic() + 3600  # a worker that died mid-build must not hang the rest
+    while not done.exists() and time.monotonic() < deadline:
+        time.sleep(1.0)
 
 
 # -- a local HTTP server ------------------------------------------------------------------------
