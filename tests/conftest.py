@@ -257,8 +257,8 @@ def dag_builds_after_the_smoke_build(
     the smoke build has ended. Both are CPU-bound: run beside it they slow the build that every
     smoke test waits for, while after it they fill the core that the smoke tests, one after
     another on the other worker, leave idle."""
-    if not in_xdist_worker() or "smoke" in request.fixturenames:
-        return
+    if not in_xdist_worker() or any(n in request.fixturenames for n in SERIAL_FIXTURES):
+        return  # one process runs in order; the serial group is the build's own worker
     if not request.node.path.is_relative_to(WORKFLOW_TESTS):
         return
     if not any("smoke" in item.fixturenames for item in request.session.items):
