@@ -218,17 +218,22 @@ SMOKE_DONE = "smoke-build.done"
 WORKFLOW_TESTS = Path(__file__).parent / "workflow"
 
 
+@pytest.fixture(scope="session")
+def smoke_wanted(request: pytest.FixtureRequest) -> bool:
+    """Whether a collected test uses the smoke build (looked up once per session)."""
+    return any("smoke" in item.fixturenames for item in request.session.items)
+
+
 @pytest.fixture(scope="session", autouse=True)
 def smoke_build(
-    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
+    smoke_wanted: bool, tmp_path_factory: pytest.TempPathFactory
 ) -> Iterator[SmokeBuild | None]:
     """In a single-process session, starts the smoke build with the session when a collected
     test needs it, so that it runs beside the unit tests before the first smoke test (both took
     14.0 min together on 2 cores, 15.5 one after the other). Under xdist every worker collects
     every test, so this would start one build per worker: there `smoke` starts it, on the one
     worker that runs the serial group, and the other worker's tests run beside it."""
-    wanted = any("smoke" in item.fixturenames for item in request.session.items)
-    if not wanted or in_xdist_worker():
+    if not smoke_wanted or in_xdist_worker():
         yield None
         return
     build = start_smoke_build(tmp_path_factory)
@@ -251,7 +256,7 @@ def smoke(
 
 @pytest.fixture(autouse=True)
 def dag_builds_after_the_smoke_build(
-    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
+    request: pytest.FixtureRequest, smoke_wanted: bool, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
     """Under xdist, a DAG test with a build of its own (tests/workflow, no `smoke`) starts once
     the smoke build has ended. Both are CPU-bound: run beside it they slow the build that every
@@ -261,7 +266,7 @@ def dag_builds_after_the_smoke_build(
         return  # one process runs in order; the serial group is the build's own worker
     if not request.node.path.is_relative_to(WORKFLOW_TESTS):
         return
-    if not any("smoke" in item.fixturenames for item in request.session.items):
+    if not smoke_wanted:
         return  # no smoke test selected: no build to wait for
     done = shared_temp(tmp_path_factory) / SMOKE_DONE
     deadline = time.monotonic() + 3600  # a worker that died mid-build must not hang the rest
