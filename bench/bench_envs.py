@@ -9,6 +9,7 @@ from __future__ import annotations
 import io
 import time
 import warnings
+from collections.abc import Callable
 
 import numpy as np
 import pyarrow as pa
@@ -25,18 +26,24 @@ SETTINGS = {"grid_k": 4}
 ANCHORS = {"pointmaze": 64, "wall": 64, "pusht": 4, "metaworld": 4, "umaze": 64, "fourrooms": 32}
 
 
-def _ours(env_name: str) -> float:
-    """Env steps/s of `execute_pool` on a freshly built pool (restores included)."""
+def _ours(env_name: str) -> Callable[[], float]:
+    """A timer of `execute_pool` on a pool built once: each call builds a fresh env outside
+    the clock (construction is not execution; a fresh env has no searches cached, so the grids
+    search their goals cold), then returns the env steps/s of one execution."""
     families = tuple(load_yaml("config.yaml")["envs"]["families"][env_name].items())
     horizon = 30
     spec = PoolSpec(env_name, "test", (0,), ANCHORS[env_name], families, horizon)
     anchors, cands = (pq.read_table(io.BytesIO(b)) for b in make_pool(spec, 0, SETTINGS))
-    factory = env_factory(env_name, SETTINGS)
-    factory(0)  # construction is not execution
-    bfs_graph_cache_clear()  # the pool's sampling searched these goals: time them cold
-    start = time.perf_counter()
-    execute_pool(factory, anchors, cands, tau=0.0)
-    return cands.num_rows * horizon / (time.perf_counter() - start)
+
+    def once() -> float:
+        factory = env_factory(env_name, SETTINGS)
+        factory(0)
+        bfs_graph_cache_clear()
+        start = time.perf_counter()
+        execute_pool(factory, anchors, cands, tau=0.0)
+        return cands.num_rows * horizon / (time.perf_counter() - start)
+
+    return once
 
 
 def _raw(env_name: str) -> float:
@@ -123,16 +130,22 @@ def _raw_grid(env, rng: np.random.Generator) -> float:
     return len(states) * steps / (time.perf_counter() - start)
 
 
-# The numpy envs' pools execute in milliseconds, where one timing is noise (the raw Wall loop
-# measured 0.46-0.79 M steps/s run to run): both sides take the best of several, interleaved.
-REPEATS = {"wall": 9, "umaze": 9, "fourrooms": 9}
+# The numpy envs' pools execute in milliseconds, where one timing is noise (on this VM the same
+# U-maze execution measured 1.9 to 6.3 ms minutes apart): both sides are timed alternately for
+# at least this many seconds each and the best of each is kept.
+FAST_SECONDS = {"wall": 2.0, "umaze": 2.0, "fourrooms": 2.0}
 
 
 def run() -> list[tuple[str, str, float, float, str]]:
     rows = []
     for env_name in ANCHORS:
-        pairs = [(_raw(env_name), _ours(env_name)) for _ in range(REPEATS.get(env_name, 1))]
-        raw, ours = max(p[0] for p in pairs), max(p[1] for p in pairs)
+        timer = _ours(env_name)
+        raw, ours = _raw(env_name), timer()
+        spent, budget = 0.0, FAST_SECONDS.get(env_name, 0.0)
+        while spent < 2 * budget:
+            start = time.perf_counter()
+            raw, ours = max(raw, _raw(env_name)), max(ours, timer())
+            spent += time.perf_counter() - start
         note = "vs raw step loop"
         if env_name in ("umaze", "fourrooms"):
             note += " + scipy's BFS per goal + the costs' parquet"

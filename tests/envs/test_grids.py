@@ -17,6 +17,7 @@ from arcbench.envs.mazes import (
     bfs_distances,
     bfs_distances_many,
     four_rooms,
+    goal_moves,
     parse_layout,
 )
 from arcbench.envs.registry import env_factory
@@ -120,6 +121,21 @@ def test_many_goals_in_one_search_equal_one_search_each() -> None:
         many = bfs_distances_many(free, goals)
         for goal, row in zip(goals, many, strict=True):
             np.testing.assert_array_equal(row, bfs_distances(free, goal))
+
+
+def test_goal_moves_read_the_dense_search_at_each_cell() -> None:
+    """The true costs' read-out (repeated goals, goals and cells on walls, cells in other
+    pockets) equals the dense per-goal distances gathered at each cell."""
+    rng = np.random.default_rng(2)
+    for _ in range(40):
+        free = rng.random((int(rng.integers(2, 14)), int(rng.integers(2, 14)))) < 0.65
+        n = int(rng.integers(1, 30))
+        goals = np.stack([rng.integers(0, free.shape[0], n), rng.integers(0, free.shape[1], n)], 1)
+        goals[: n // 2] = goals[0]
+        cells = np.stack([rng.integers(0, free.shape[0], n), rng.integers(0, free.shape[1], n)], 1)
+        dense = bfs_distances_many(free, [tuple(g) for g in goals])
+        expected = dense[np.arange(n), cells[:, 0], cells[:, 1]]
+        np.testing.assert_array_equal(goal_moves(free, goals, cells), expected)
 
 
 def _crosses(free: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:

@@ -28,6 +28,26 @@ def test_rows_are_sorted_so_bytes_do_not_depend_on_input_order() -> None:
     assert _cands([0, 1, 2]) == _cands([2, 0, 1])
 
 
+def test_an_already_sorted_table_writes_the_bytes_of_arrows_sort() -> None:
+    """In key order (ties on the first key included) the sort is skipped; the bytes must be
+    those Arrow's stable sort writes, and a string key (not checked) still sorts."""
+    columns = {
+        "anchor_id": [0, 0, 1, 1, 1],
+        "cand_id": [0, 3, 1, 2, 5],
+        "family": ["a", "b", "c", "d", "e"],
+        "actions": [[float(i)] for i in range(5)],
+    }
+    table = pa.Table.from_arrays(
+        [pa.array(columns["anchor_id"]), pa.array(columns["cand_id"]), pa.array(columns["family"])],
+        names=["anchor_id", "cand_id", "family"],
+    )
+    assert tables._already_sorted(table, ["anchor_id", "cand_id"])
+    assert not tables._already_sorted(table, ["anchor_id", "family"])  # a string key
+    swapped = {k: [v[0], v[1], v[3], v[2], v[4]] for k, v in columns.items()}
+    assert not tables._already_sorted(table.take([0, 1, 3, 2, 4]), ["anchor_id", "cand_id"])
+    assert tables.to_bytes("candidates", columns) == tables.to_bytes("candidates", swapped)
+
+
 def test_a_list_column_from_one_array_writes_the_bytes_of_its_rows() -> None:
     """Equal-length rows given as one 2-D (or deeper) array take the offsets path; the bytes
     must be those of the same rows given one by one, zero-length rows included."""

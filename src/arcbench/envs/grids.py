@@ -24,7 +24,14 @@ import numpy as np
 
 from arcbench.envs import families
 from arcbench.envs.base import Anchor, Env
-from arcbench.envs.mazes import U_MAZE, UNREACHABLE, bfs_distances_many, four_rooms, parse_layout
+from arcbench.envs.mazes import (
+    U_MAZE,
+    UNREACHABLE,
+    bfs_distances_many,
+    four_rooms,
+    goal_moves,
+    parse_layout,
+)
 from arcbench.envs.registry import WALL_STRADDLING, topology_protocol
 
 MOVES = np.array(
@@ -162,14 +169,9 @@ class GridEnv(Env):
 
     def true_cost(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """Breadth-first moves from each terminal sub-cell to its goal sub-cell: one search per
-        distinct goal (all in one call), then one gather over every candidate. Goals are told
-        apart by their flat cell index: a 1-D unique, where one over rows sorts a struct view
-        and took a sixth of a grid pool's execution."""
-        cells, width = terminal.astype(int), self.free.shape[1]
-        flat = goal.astype(int) @ np.array([width, 1])
-        unique, which = np.unique(flat, return_inverse=True)
-        table = np.stack(self._search(np.stack(np.divmod(unique, width), axis=1)))
-        return table[which, cells[:, 0], cells[:, 1]].astype(float)
+        distinct goal, all in one call, read out at the terminals only (`goal_moves`). Not
+        cached: a pool's execution searches each of its goals once."""
+        return goal_moves(self.free, goal.astype(int), terminal.astype(int)).astype(float)
 
     def success(self, terminal: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """Reaching the goal's coarse cell."""

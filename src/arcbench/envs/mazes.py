@@ -75,6 +75,28 @@ def bfs_distances_many(free: np.ndarray, goals: Sequence[tuple[int, int]]) -> np
     return dist
 
 
+def goal_moves(free: np.ndarray, goals: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Moves from each cell `cells[i]` to its goal `goals[i]` ([N, 2] integer rows and
+    columns), UNREACHABLE where none: equal to a gather from `bfs_distances_many`, without
+    its dense goals x rows x cols grid. One search per distinct goal, all in one call; the
+    distances stay over the free cells' nodes, and only the N wanted ones are read out (on
+    a four-rooms layout the dense grid's fill and scatter were a fifth of a pool's execution).
+    """
+    graph, index = _free_graph(free.shape, free.tobytes())
+    goal_node = index[goals[:, 0], goals[:, 1]]  # -1: the goal is a wall cell
+    cell_node = index[cells[:, 0], cells[:, 1]]
+    out = np.full(len(cells), UNREACHABLE, dtype=np.int64)
+    searched, row = np.unique(goal_node[goal_node >= 0], return_inverse=True)
+    if not len(searched):
+        return out
+    moves = shortest_path(graph, directed=True, unweighted=True, indices=searched)
+    wanted = np.flatnonzero((goal_node >= 0) & (cell_node >= 0))
+    found = moves[row[np.flatnonzero(goal_node >= 0).searchsorted(wanted)], cell_node[wanted]]
+    reached = np.isfinite(found)
+    out[wanted[reached]] = found[reached].astype(np.int64)
+    return out
+
+
 @functools.lru_cache(maxsize=64)
 def _free_graph(shape: tuple[int, int], packed: bytes) -> tuple[Any, np.ndarray]:
     """The 4-neighbour graph of a layout's free cells (CSR, both directions of every edge, so

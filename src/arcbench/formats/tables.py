@@ -195,12 +195,30 @@ def to_bytes(
             arrays.append(pa.array(values, type=field.type))
     table = pa.Table.from_arrays(arrays, schema=schema)
     check_finite(table, f"{kind} table being written", FINITE.get(kind, ()))
-    table = table.sort_by([(k, "ascending") for k in SORT_KEYS[kind]])
+    if not _already_sorted(table, SORT_KEYS[kind]):
+        table = table.sort_by([(k, "ascending") for k in SORT_KEYS[kind]])
     if metadata:
         table = table.replace_schema_metadata({k: str(v) for k, v in sorted(metadata.items())})
     sink = io.BytesIO()
     pq.write_table(table, sink, compression="zstd", write_statistics=False, store_schema=True)
     return sink.getvalue()
+
+
+def _already_sorted(table: pa.Table, keys: Sequence[str]) -> bool:
+    """Whether the rows are already in ascending order of the numeric `keys` (a pool's costs
+    and scores come in candidate order): then Arrow's stable sort would be the identity, and
+    skipping it (a sort and a gather of every column) leaves the bytes unchanged. A key that
+    is not numeric answers False: the table is sorted as before."""
+    if not all(pa.types.is_integer(table.schema.field(k).type) for k in keys):
+        return False
+    tied = np.ones(max(table.num_rows - 1, 0), dtype=bool)  # pairs equal on the keys so far
+    for key in keys:
+        values = table.column(key).to_numpy()
+        before, after = values[:-1], values[1:]
+        if np.any(tied & (after < before)):
+            return False
+        tied &= after == before
+    return True
 
 
 def _list_array(values: Sequence | np.ndarray, list_type: pa.DataType) -> pa.Array:
