@@ -61,6 +61,24 @@ def test_each_job_scales_by_its_own_counts(run: tuple[Records, Path]) -> None:
     assert sweep.jobs == 2 and sweep.estimated_s == pytest.approx(4 * epochs * data_ratio)
 
 
+def test_a_studys_seed_jobs_scale_to_the_target_studys_episode_runs(tmp_path: Path) -> None:
+    """Per-seed jobs (the first seed sweeps every k, the others confirm): their time per
+    episode-run, times the paper study's runs, whatever seeds the paper has."""
+    records = Records(Store(tmp_path / "store"))
+    default, paper = _scales()
+    cl = default["closed_loop"]
+    for i, seed in enumerate(cl["seeds"]):
+        runs = cl["episodes"]["wall"] * len(cl["sweep_ks"] if i == 0 else cl["confirm_ks"])
+        wildcards = {"env": "wall", "model": "local", "seed": str(seed)}
+        records.save(_record("masking_episodes", wildcards, 2 * runs))  # 2 s a run
+    (row,) = estimate(measured_jobs(records, tmp_path), default, paper)
+    target = paper["closed_loop"]
+    runs = target["episodes"]["wall"] * (
+        len(target["sweep_ks"]) + (len(target["seeds"]) - 1) * len(target["confirm_ks"])
+    )
+    assert row.jobs == len(cl["seeds"]) and row.estimated_s == pytest.approx(2 * runs)
+
+
 def test_cli_prints_every_rule_and_rejects_an_unknown_scale(
     run: tuple[Records, Path], monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture
 ) -> None:

@@ -40,6 +40,23 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "episodes": ("episodes", "results/closed_loop/masking/{env}/{model}/episodes.parquet"),
     "trajectories": ("episodes", "results/closed_loop/masking/{env}/{model}/trajectories.npz"),
     "mirage_probe": ("episodes", "results/closed_loop/masking/{env}/{model}/mirage_probe.parquet"),
+    # one episode seed's share of a study (a job each; the study's files above merge them)
+    "episodes_seed": (
+        "episodes",
+        "results/closed_loop/masking/{env}/{model}/seed{seed}/episodes.parquet",
+    ),
+    "trajectories_seed": (
+        "episodes",
+        "results/closed_loop/masking/{env}/{model}/seed{seed}/trajectories.npz",
+    ),
+    "cadence_episodes_seed": (
+        "episodes",
+        "results/closed_loop/cadence/{env}/{model}/seed{seed}/episodes.parquet",
+    ),
+    "cadence_trajectories_seed": (
+        "episodes",
+        "results/closed_loop/cadence/{env}/{model}/seed{seed}/trajectories.npz",
+    ),
     "cadence_episodes": ("episodes", "results/closed_loop/cadence/{env}/{model}/episodes.parquet"),
     "cadence_trajectories": (
         "episodes",

@@ -44,6 +44,26 @@ def _masking(counts: Counts, env: str) -> float:
     return float(cl["episodes"][env] * plans)
 
 
+def _masking_seed(counts: Counts, env: str, seed: str) -> float:
+    """One seed's job of the masking study: the sweep's ks on the first seed, else the
+    confirmation's."""
+    cl = counts["closed_loop"]
+    first = str(cl["seeds"][0]) == seed
+    return float(cl["episodes"][env] * len(cl["sweep_ks"] if first else cl["confirm_ks"]))
+
+
+# The closed-loop studies run one job per episode seed, and the seeds differ between scales:
+# their jobs are scaled by the time per episode-run over the env's measured seeds, times the
+# target study's runs. rule -> (units of one seed's job, units of the whole study).
+STUDIES: dict[str, tuple[Callable[[Counts, str, str], float], Callable[[Counts, str], float]]] = {
+    "masking_episodes": (_masking_seed, _masking),
+    "cadence_episodes": (
+        lambda c, env, seed: float(c["cadence"]["episodes"][env]),
+        lambda c, env: float(c["cadence"]["episodes"][env] * len(c["cadence"]["seeds"])),
+    ),
+}
+
+
 def _epochs(counts: Counts, env: str) -> float:
     return float(per_env(counts["training"]["predictor_epochs"], env))
 
@@ -68,15 +88,11 @@ UNITS: dict[str, Units] = {
     "train_predictor": lambda c, w: _epochs(c, w["env"]) * _data(c, w["env"]),
     "train_predictor_epochs": lambda c, w: float(w["epochs"]) * _data(c, w["env"]),
     "train_swap_predictor": lambda c, w: _epochs(c, w["env"]) * _data(c, w["env"]),
-    "masking_episodes": lambda c, w: _masking(c, w["env"]),
     "mirage_probe": lambda c, w: float(
         c["closed_loop"]["episodes"][w["env"]] * len(c["closed_loop"]["seeds"])
     ),
     "planning_diagnosis": lambda c, w: float(
         c["closed_loop"]["diagnosis"]["episodes"] * len(c["closed_loop"]["seeds"])
-    ),
-    "cadence_episodes": lambda c, w: float(
-        c["cadence"]["episodes"][w["env"]] * len(c["cadence"]["seeds"])
     ),
     "gap_episodes": lambda c, w: float(
         c["gap"]["episodes"][w["planner"]] * len(c["closed_loop"]["seeds"])
@@ -157,6 +173,8 @@ def estimate(jobs: list[Job], measured: Counts, target: Counts) -> list[RuleEsti
         units = UNITS.get(rule)
         if rule == "train_predictor_epochs":
             estimated = _sweep_estimate(rule_jobs, measured, target)
+        elif rule in STUDIES:
+            estimated = _study_estimate(rule, rule_jobs, measured, target)
         elif units is None:
             estimated = sum(j.seconds for j in rule_jobs)
         else:
@@ -188,3 +206,16 @@ def _sweep_estimate(jobs: list[Job], measured: Counts, target: Counts) -> float:
         for (env, _), rates in per_unit.items()
         for e in swept_epochs(target["training"], env)
     )
+
+
+def _study_estimate(rule: str, jobs: list[Job], measured: Counts, target: Counts) -> float:
+    """A closed-loop study's seed jobs: per env and model, the measured seconds per
+    episode-run times the target study's episode-runs."""
+    seed_units, study_units = STUDIES[rule]
+    spent: dict[tuple[str, str], list[float]] = {}
+    for j in jobs:
+        env = j.wildcards["env"]
+        entry = spent.setdefault((env, j.wildcards["model"]), [0.0, 0.0])
+        entry[0] += j.seconds
+        entry[1] += seed_units(measured, env, j.wildcards["seed"])
+    return sum(s / units * study_units(target, env) for (env, _), (s, units) in spent.items())

@@ -36,7 +36,7 @@ def test_cadence_episodes_are_paired_and_pass_the_leakage_audit(smoke: Workflow)
         report = json.loads(
             (smoke.workdir / f"results/audits/leakage/cadence/{env}.json").read_text()
         )
-        assert report["ok"] and report["checked_jobs"] == 3
+        assert report["ok"] and report["checked_jobs"] == 3 * 2  # backbones x seeds
         assert {j["job"].split("[")[0] for j in report["jobs"]} == {"cadence_episodes"}
 
 

@@ -90,13 +90,13 @@ def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
         report = json.loads(
             (smoke.workdir / f"results/audits/leakage/masking/{env}.json").read_text()
         )
-        assert report["ok"] and report["checked_jobs"] == 1
-        [job] = report["jobs"]
-        assert job["job"].startswith("masking_episodes[") and job["roles_allowed"] == [
-            "checkpoint",
-            "model",
-        ]
-        assert {e["role"] for e in job["opened"]} == {"model"}
+        assert report["ok"] and report["checked_jobs"] == 2  # a job per episode seed
+        for job in report["jobs"]:
+            assert job["job"].startswith("masking_episodes[") and job["roles_allowed"] == [
+                "checkpoint",
+                "model",
+            ]
+            assert {e["role"] for e in job["opened"]} == {"model"}
         probe = f"results/closed_loop/masking/{env}/local/mirage_probe.parquet"
         assert report["diagnostic_tables"] == [probe]  # reads executed costs by design
 

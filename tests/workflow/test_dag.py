@@ -138,7 +138,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     probe_envs = len(config["probe"]["envs"])
     topology = 4  # U-Maze, FourRooms, each under both anchor protocols: one diagnostic job each
     score_jobs = len(scored) + variants
-    closed_envs = len(config["closed_loop"]["envs"])  # one episodes job and audit per env
+    closed_envs = len(config["closed_loop"]["envs"])  # one study (a job per seed), audit per env
+    seeds = len(config["scales"]["smoke"]["closed_loop"]["seeds"])
+    cadence_seeds = len(config["scales"]["smoke"]["cadence"]["seeds"])
     cadence_envs = 2  # Push-T, MetaWorld: one episodes job per backbone, one audit per env
     gap_envs = len(config["gap"]["envs"])  # one probe-data job, audit per env; one per planner
     audits = score_jobs + probe_envs + topology + closed_envs + cadence_envs + gap_envs
@@ -156,7 +158,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "planning_diagnosis_table": 1,
     }
     closed_loop = {
-        "masking_episodes": closed_envs,
+        "masking_episodes": closed_envs * seeds,
+        "masking_merge": closed_envs,
         **diagnosis,
         **first_plan,
         **one("masking", "replan_k", "leakage_audit_all", "figure_masking_example"),
@@ -164,7 +167,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     }
 
     cadence = {
-        "cadence_episodes": cadence_envs * 3,  # the three local backbones of the encoder swap
+        # the three local backbones of the encoder swap, a job per seed
+        "cadence_episodes": cadence_envs * 3 * cadence_seeds,
+        "cadence_merge": cadence_envs * 3,
         **one("vjepa_masking", "leakage_audit_all", "paper_comparison"),
     }
 
@@ -296,7 +301,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "probe_features": n_pools["wall"],
             "leakage_audit": 3,  # local/wall, probe/wall, masking/wall
             **one("dataset", "train_encoder", "train_predictor", "score", "reproducibility"),
-            **one("masking_episodes", "mirage_probe", "masking", "replan_k", "mirage_enrichment"),
+            "masking_episodes": seeds,
+            **one("masking_merge", "mirage_probe", "masking", "replan_k", "mirage_enrichment"),
             **one("probe_select", "probe_evaluate", "leakage_audit_all", "maze_mirage"),
             **one("probe_reruns", "cem_budget", "repair_table", "selection_audit"),
             **one("paper_comparison"),

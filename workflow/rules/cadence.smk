@@ -9,12 +9,12 @@ rule cadence_episodes:
     input:
         unpack(model_files),
     output:
-        episodes=P.cadence_episodes,
-        trajectories=P.cadence_trajectories,
+        episodes=P.cadence_episodes_seed,
+        trajectories=P.cadence_trajectories_seed,
     log:
-        "logs/cadence_episodes/{env}/{model}.log",
+        "logs/cadence_episodes/{env}/{model}/seed{seed}.log",
     benchmark:
-        "benchmarks/cadence_episodes/{env}/{model}.tsv"
+        "benchmarks/cadence_episodes/{env}/{model}/seed{seed}.tsv"
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
@@ -31,6 +31,21 @@ rule cadence_episodes:
         trace=True,  # record the files it opens, for the leakage audit
     script:
         "../scripts/closed_loop_episodes.py"
+
+
+use rule masking_merge as cadence_merge with:
+    input:
+        episodes=lambda wildcards: seed_files(
+            "cadence_episodes_seed", wildcards, CADENCE
+        ),
+        trajectories=lambda wildcards: seed_files(
+            "cadence_trajectories_seed", wildcards, CADENCE
+        ),
+    output:
+        episodes=P.cadence_episodes,
+        trajectories=P.cadence_trajectories,
+    log:
+        "logs/cadence_merge/{env}/{model}.log",
 
 
 rule vjepa_masking:

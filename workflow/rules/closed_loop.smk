@@ -9,12 +9,12 @@ rule masking_episodes:
     input:
         unpack(model_files),
     output:
-        episodes=P.episodes,
-        trajectories=P.trajectories,
+        episodes=P.episodes_seed,
+        trajectories=P.trajectories_seed,
     log:
-        "logs/masking_episodes/{env}/{model}.log",
+        "logs/masking_episodes/{env}/{model}/seed{seed}.log",
     benchmark:
-        "benchmarks/masking_episodes/{env}/{model}.tsv"
+        "benchmarks/masking_episodes/{env}/{model}/seed{seed}.tsv"
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["score"]
@@ -32,6 +32,26 @@ rule masking_episodes:
         plugin_code=plugin_code,  # a plug-in's source folders count as code in the trace
     script:
         "../scripts/closed_loop_episodes.py"
+
+
+# One job per episode seed (above), merged into the study's files that every table reads.
+rule masking_merge:
+    input:
+        episodes=lambda wildcards: seed_files("episodes_seed", wildcards, STUDIES),
+        trajectories=lambda wildcards: seed_files(
+            "trajectories_seed", wildcards, STUDIES
+        ),
+    output:
+        episodes=P.episodes,
+        trajectories=P.trajectories,
+    log:
+        "logs/masking_merge/{env}/{model}.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("merge_episodes.py"),
+    script:
+        "../scripts/merge_episodes.py"
 
 
 rule masking:

@@ -149,3 +149,4 @@ wildcard_constraints:
     backbone="|".join(OFFICIAL_SWAP) or "^$",
     planner="|".join(config["gap"]["planners"]),
     variant="dinov2|vjepa|random",
+    seed="[0-9]+",

@@ -2,13 +2,16 @@
 
 The design is paired: episode i of a seed has one start, goal and noise stream for every k.
 The first seed runs the sweep (`sweep_ks`), the others the confirmation (`confirm_ks`); the
-single-seed sweep is the first seed of the confirmation, so no episode runs twice. Starts and
+single-seed sweep is the first seed of the confirmation, so no episode runs twice. Each seed
+is a job of its own (`StudySpec.for_seed`; `arcbench.planning.shards` merges them), so that a
+cluster runs a study's seeds side by side. Starts and
 goals come from each env's `sample_anchor` on the episode seeds, which must be disjoint from
 the seeds of the env's candidate pools.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -49,6 +52,15 @@ class StudySpec:
             objective=params["objective"],
             planner=CEMConfig(**params["planner"]),
         )
+
+    def for_seed(self, seed: int) -> StudySpec:
+        """The study's share of one episode seed (one job of the DAG): its runs are exactly the
+        whole study's runs of that seed, so that the shards' episodes, merged, are the whole
+        study's bytes (an episode depends only on its seed, episode and k)."""
+        if seed not in self.seeds:
+            raise PlanningError(f"{self.env}: seed {seed} is not one of the study's {self.seeds}")
+        ks = self.sweep_ks if seed == self.seeds[0] else self.confirm_ks
+        return dataclasses.replace(self, seeds=(seed,), sweep_ks=ks, confirm_ks=ks)
 
     def runs(self) -> list[tuple[int, int, int]]:
         """(seed, episode, k) of every episode, in the order they run."""

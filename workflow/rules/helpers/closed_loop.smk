@@ -6,6 +6,14 @@ def study_spec(wildcards):
     return STUDIES[wildcards.env]
 
 
+def seed_files(artifact, wildcards, studies):
+    """One study's per-seed files (`artifact`), a job each, in the study's seed order."""
+    seeds = studies[wildcards.env]["seeds"]
+    return [
+        path(artifact, env=wildcards.env, model=wildcards.model, seed=s) for s in seeds
+    ]
+
+
 def pool_seeds(wildcards):
     """The seeds of every pool of the env: the episodes' seeds must be disjoint from them."""
     pools = config["scales"][SCALE]["pools"].get(wildcards.env, {})

@@ -13,6 +13,13 @@ def leakage_files(entries):
     return [leakage_file(model, env) for model, env in pairs]
 
 
+def planned_episodes(entries, artifact="episodes_seed", studies=None):
+    """The per-seed episode files of closed-loop entries: the traced planner jobs wrote them
+    (a study's merged episodes come from an untraced merge of these)."""
+    studies = STUDIES if studies is None else studies
+    return [f for e in entries for f in seed_files(artifact, Namespace(**e), studies)]
+
+
 def leakage_inputs(wildcards):
     """The audited artifacts: one model x env's score tables (for `probe`: everything the
     probe's jobs wrote), or every one in the DAG."""
@@ -21,12 +28,15 @@ def leakage_inputs(wildcards):
             score_outputs()
             + variant_outputs()
             + plugin_outputs()
-            + [e["episodes"] for e in plugin_masking_entries(wildcards)]
+            + planned_episodes(plugin_masking_entries(wildcards))
             + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
-            + [e[k] for e in masking_entries(wildcards) for k in ("episodes", "probe")]
+            + planned_episodes(masking_entries(wildcards))
+            + [e["probe"] for e in masking_entries(wildcards)]
             + [f for env in config["gap"]["envs"] for f in gap_outputs(env)]
-            + [e["episodes"] for e in cadence_entries(wildcards)]
+            + planned_episodes(
+                cadence_entries(wildcards), "cadence_episodes_seed", CADENCE
+            )
         )
     if wildcards.model == "probe":
         return probe_outputs(wildcards.env)
@@ -36,21 +46,18 @@ def leakage_inputs(wildcards):
         return gap_outputs(wildcards.env)
     if wildcards.model == "masking":  # the planner's episodes, and its diagnostic probe
         where = {"env": wildcards.env, "model": MODEL}
-        return [path("episodes", **where), path("mirage_probe", **where)]
+        return planned_episodes([where]) + [path("mirage_probe", **where)]
     if (
         wildcards.model == "cadence"
     ):  # the planner's episodes with each swapped backbone
-        return [
-            e["episodes"]
-            for e in cadence_entries(wildcards)
-            if e["env"] == wildcards.env
-        ]
+        entries = [e for e in cadence_entries(wildcards) if e["env"] == wildcards.env]
+        return planned_episodes(entries, "cadence_episodes_seed", CADENCE)
     files = score_outputs([wildcards.model], envs=[wildcards.env])
     if (
         wildcards.model in planning_plugins()
         and wildcards.env in config["closed_loop"]["envs"]
     ):
-        files.append(
-            path("episodes", env=wildcards.env, model=wildcards.model)
+        files += planned_episodes(
+            [{"env": wildcards.env, "model": wildcards.model}]
         )  # planned too
     return files
