@@ -131,9 +131,10 @@ def _raw_grid(env, rng: np.random.Generator) -> float:
 
 
 # The numpy envs' pools execute in milliseconds, where one timing is noise (on this VM the same
-# U-maze execution measured 1.9 to 6.3 ms minutes apart): both sides are timed alternately for
-# at least this many seconds each and the best of each is kept.
-FAST_SECONDS = {"wall": 2.0, "umaze": 2.0, "fourrooms": 2.0}
+# U-maze execution measured 1.9 to 6.3 ms minutes apart), and PointMaze's in half a second (one
+# timing gave 0.72 and 0.99 of the raw limit in two runs minutes apart): both sides are timed
+# alternately for at least this many seconds each and the best of each is kept.
+FAST_SECONDS = {"pointmaze": 3.0, "wall": 2.0, "umaze": 2.0, "fourrooms": 2.0}
 
 
 def run() -> list[tuple[str, str, float, float, str]]:
