@@ -16,7 +16,8 @@ from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
 from arcbench.models.rollout import unroll
 from arcbench.models.vjepa import VARIANTS, VJepaEncoder
 from arcbench.runtime import configure_torch
-from bench.bench_scoring import _best_rate, _peak_flops, _sdpa_flops
+from bench.bench_scoring import _peak_flops, _sdpa_flops
+from bench.timing import best_rate
 
 FRAMES, CANDIDATES = 2, 4
 
@@ -35,7 +36,7 @@ def _encoder_row(name: str, peak: float) -> tuple[str, str, float, float, str]:
     images = torch.randn(FRAMES, 3, 256, 256)
     with torch.inference_mode():
         per_frame = _flops(lambda: encoder.patch_tokens(images)) / FRAMES
-        rate = _best_rate(FRAMES, lambda: encoder.patch_tokens(images))
+        rate = best_rate(FRAMES, lambda: encoder.patch_tokens(images))
     note = f"vs compute bound ({per_frame / 1e9:.0f} GFLOP a frame)"
     return f"{name} encode", "frames/s", rate, peak / per_frame, note
 
@@ -50,7 +51,7 @@ def _predictor_row(name: str, peak: float) -> tuple[str, str, float, float, str]
     actions = torch.randn(6, CANDIDATES, config.action_dim)
     with torch.inference_mode():
         per_candidate = _flops(lambda: unroll(predictor, visual, proprio, actions)) / CANDIDATES
-        rate = _best_rate(CANDIDATES, lambda: unroll(predictor, visual, proprio, actions))
+        rate = best_rate(CANDIDATES, lambda: unroll(predictor, visual, proprio, actions))
     note = f"vs compute bound ({per_candidate / 1e9:.0f} GFLOP a candidate)"
     return f"{name} predictor unroll", "candidates/s", rate, peak / per_candidate, note
 

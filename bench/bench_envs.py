@@ -1,7 +1,8 @@
 """True-cost execution throughput per env (env steps/s) against the raw simulator step loop of
-the same model in the same run: `mujoco.rollout` / `mj_step` for PointMaze, the numpy step for
-Wall, `space.step` with the PD update for Push-T, MetaWorld's own `step`, and for the grids the
-step loop plus scipy's breadth-first search from every goal (the true cost is a geodesic).
+the same model in the same run: one `mujoco.rollout` call over the pool's own candidates for
+PointMaze, the numpy step over them for Wall, `space.step` with the PD update for Push-T,
+MetaWorld's own `step`, and for the grids the step loop plus scipy's breadth-first search from
+every goal (the true cost is a geodesic).
 """
 
 from __future__ import annotations
@@ -18,22 +19,31 @@ import pyarrow.parquet as pq
 from arcbench import runtime
 from arcbench.envs.mazes import clear_search_caches as bfs_graph_cache_clear
 from arcbench.envs.registry import env_factory, make_env
+from arcbench.formats import tables
 from arcbench.infra.config import load_yaml
 from arcbench.pools.candidates import PoolSpec, make_pool
 from arcbench.pools.execution import execute_pool
+from bench.timing import best_rates
 
 SETTINGS = {"grid_k": 4}
 ANCHORS = {"pointmaze": 64, "wall": 64, "pusht": 4, "metaworld": 4, "umaze": 64, "fourrooms": 32}
 
 
-def _ours(env_name: str) -> Callable[[], float]:
-    """A timer of `execute_pool` on a pool built once: each call builds a fresh env outside
-    the clock (construction is not execution; a fresh env has no searches cached, so the grids
-    search their goals cold), then returns the env steps/s of one execution."""
+HORIZON = 30
+
+
+def _pool(env_name: str) -> tuple[pa.Table, pa.Table]:
+    """The benchmarked pool (anchors, candidates), one seed, the config's families."""
     families = tuple(load_yaml("config.yaml")["envs"]["families"][env_name].items())
-    horizon = 30
-    spec = PoolSpec(env_name, "test", (0,), ANCHORS[env_name], families, horizon)
+    spec = PoolSpec(env_name, "test", (0,), ANCHORS[env_name], families, HORIZON)
     anchors, cands = (pq.read_table(io.BytesIO(b)) for b in make_pool(spec, 0, SETTINGS))
+    return anchors, cands
+
+
+def _ours(env_name: str, anchors: pa.Table, cands: pa.Table) -> Callable[[], float]:
+    """A timer of `execute_pool` on the pool: each call builds a fresh env outside the clock
+    (construction is not execution; a fresh env has no searches cached, so the grids search
+    their goals cold), then returns the env steps/s of one execution."""
 
     def once() -> float:
         factory = env_factory(env_name, SETTINGS)
@@ -41,32 +51,41 @@ def _ours(env_name: str) -> Callable[[], float]:
         bfs_graph_cache_clear()
         start = time.perf_counter()
         execute_pool(factory, anchors, cands, tau=0.0)
-        return cands.num_rows * horizon / (time.perf_counter() - start)
+        return cands.num_rows * HORIZON / (time.perf_counter() - start)
 
     return once
 
 
-def _raw(env_name: str) -> float:
-    """Env steps/s of the bare simulator loop with no restore and no bookkeeping."""
+def _starts_and_actions(anchors: pa.Table, cands: pa.Table) -> tuple[np.ndarray, np.ndarray]:
+    """Every candidate's start state and actions [N, horizon, A], as the pool holds them."""
+    starts = tables.list_column(anchors, "start")[tables.anchor_rows(anchors, cands)]
+    actions = tables.list_column(cands, "actions")
+    return starts, actions.reshape(len(starts), HORIZON, -1)
+
+
+def _raw(env_name: str, anchors: pa.Table, cands: pa.Table) -> float:
+    """Env steps/s of the bare simulator loop with no restore and no bookkeeping; where the
+    loop is batch-first, over the pool's own starts and actions (PointMaze's physics costs
+    more where a candidate slides along a wall than where random controls meet none)."""
     rng = runtime.rng(0, "bench", env_name)
     env = make_env(env_name, SETTINGS)
     if env_name == "pointmaze":
         import mujoco
         from mujoco import rollout
 
-        n, steps = 768, 30
-        state = env._full_state(np.stack([env.sample_anchor(rng, "test").start for _ in range(n)]))
-        control = rng.uniform(-1, 1, size=(n, steps * 5, 2))
+        from arcbench.envs.pointmaze import SUBSTEPS
+
+        starts, actions = _starts_and_actions(anchors, cands)
+        state = env._full_state(starts)
+        control = np.repeat(np.clip(actions, -1.0, 1.0), SUBSTEPS, axis=1)
         start = time.perf_counter()
         rollout.rollout(env.model, mujoco.MjData(env.model), state, control)
-        return n * steps / (time.perf_counter() - start)
+        return actions.shape[0] * HORIZON / (time.perf_counter() - start)
     if env_name == "wall":
-        n, steps = 768, 30
-        states = np.stack([env.sample_anchor(rng, "test").start for _ in range(n)])
-        actions = rng.normal(0, 0.5, size=(n, steps, 2))
+        starts, actions = _starts_and_actions(anchors, cands)
         start = time.perf_counter()
-        env.rollout(states, actions)
-        return n * steps / (time.perf_counter() - start)
+        env.rollout(starts, actions)
+        return actions.shape[0] * HORIZON / (time.perf_counter() - start)
     if env_name in ("umaze", "fourrooms"):
         return _raw_grid(env, rng)
     if env_name == "pusht":
@@ -133,20 +152,21 @@ def _raw_grid(env, rng: np.random.Generator) -> float:
 # The numpy envs' pools execute in milliseconds, where one timing is noise (on this VM the same
 # U-maze execution measured 1.9 to 6.3 ms minutes apart), and PointMaze's in half a second (one
 # timing gave 0.72 and 0.99 of the raw limit in two runs minutes apart): both sides are timed
-# alternately for at least this many seconds each and the best of each is kept.
+# alternately for at least this many seconds each and the best of each is kept (bench.timing).
 FAST_SECONDS = {"pointmaze": 3.0, "wall": 2.0, "umaze": 2.0, "fourrooms": 2.0}
 
 
 def run() -> list[tuple[str, str, float, float, str]]:
     rows = []
     for env_name in ANCHORS:
-        timer = _ours(env_name)
-        raw, ours = _raw(env_name), timer()
-        spent, budget = 0.0, FAST_SECONDS.get(env_name, 0.0)
-        while spent < 2 * budget:
-            start = time.perf_counter()
-            raw, ours = max(raw, _raw(env_name)), max(ours, timer())
-            spent += time.perf_counter() - start
+        seconds = 2 * FAST_SECONDS.get(env_name, 0.0)
+        pool = _pool(env_name)
+        raw, ours = best_rates(
+            [lambda env_name=env_name, pool=pool: _raw(env_name, *pool), _ours(env_name, *pool)],
+            seconds,
+            at_least=1,
+            warm_up=False,  # a MetaWorld pool executes for seconds: once is its timing
+        )
         note = "vs raw step loop"
         if env_name in ("umaze", "fourrooms"):
             note += " + scipy's BFS per goal + the costs' parquet"

@@ -16,7 +16,8 @@ from arcbench.models.rollout import unroll
 from arcbench.planning.cem import CEMConfig, plan
 from arcbench.planning.episodes import LatentCost
 from arcbench.runtime import configure_torch
-from bench.bench_scoring import _best_rate, _model
+from bench.bench_scoring import SECONDS, _model
+from bench.timing import best_rates, rate_of
 
 CONFIG = CEMConfig(iterations=5, samples=64, elites=8, horizon=6)  # the paper's masking budget
 
@@ -44,7 +45,7 @@ def run() -> list[tuple[str, str, float, float, str]]:
         for _ in range(CONFIG.iterations):
             unroll(model.predictor, v, p, actions, model.ctxt_window)
 
-    ours, raw = _best_rate(unrolls, one_plan), _best_rate(unrolls, raw_unrolls)
+    ours, raw = best_rates([rate_of(unrolls, one_plan), rate_of(unrolls, raw_unrolls)], SECONDS)
     overhead = 1.0 - ours / raw
     start = time.perf_counter()
     one_plan()
@@ -69,7 +70,7 @@ def batching_rows() -> list[tuple[str, str, float, float, str]]:
 
     model = _model(load_yaml("config.yaml"))
     c = model.predictor.config
-    rates = {}
+    timers = []
     for n in (CONFIG.samples, 3 * CONFIG.samples):
         v = torch.randn(n, model.tokens, c.enc_dim)
         p = torch.randn(n, model.tokens, c.proprio_emb_dim)
@@ -79,8 +80,8 @@ def batching_rows() -> list[tuple[str, str, float, float, str]]:
         def call(v=v, p=p, a=a) -> None:
             unroll(model.predictor, v, p, a, model.ctxt_window)
 
-        rates[n] = _best_rate(n, call)
-    one, three = rates[CONFIG.samples], rates[3 * CONFIG.samples]
+        timers.append(rate_of(n, call))
+    one, three = best_rates(timers, SECONDS)
     return [
         (
             "3 episodes' samples in one unroll",

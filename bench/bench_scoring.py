@@ -9,14 +9,14 @@ machine where that bound is below the issue's 20x goal, the goal is out of reach
 implementation of the released computation there; the row says so instead of hiding it.
 
 The model has the default local dims (config.yaml) with random weights: speed does not depend on
-what the weights are. Every path is warmed up once and timed best-of-`REPEATS`, because a
-shared 2-core machine drifts by tens of percent between runs.
+what the weights are. Every path is warmed up once and timed best-of-several, the scorer and its
+raw limit in turn (bench.timing), because this 2-core machine drifts by tens of percent within
+seconds.
 """
 
 from __future__ import annotations
 
 import io
-import time
 from collections.abc import Callable
 
 import pyarrow.parquet as pq
@@ -32,26 +32,16 @@ from arcbench.models.rollout import unroll
 from arcbench.models.world_model import WorldModel
 from arcbench.pools.candidates import PoolSpec, make_pool
 from arcbench.runtime import configure_torch
+from bench.timing import best_rate, best_rates, rate_of
 
-REPEATS = 3
 GOAL = 20.0
-
-
-def _best_rate(items: int, work: Callable[[], object]) -> float:
-    """items / s of `work`, warmed up once, best of REPEATS."""
-    work()
-    best = float("inf")
-    for _ in range(REPEATS):
-        start = time.perf_counter()
-        work()
-        best = min(best, time.perf_counter() - start)
-    return items / best
+SECONDS = 8.0  # each compared pair is timed in turn for this long (bench.timing)
 
 
 def _peak_flops() -> float:
     """FLOP/s of a large float32 matmul: the dense compute rate of this machine."""
     x = torch.randn(2048, 2048)
-    return _best_rate(2 * 2048**3, lambda: x @ x)
+    return best_rate(2 * 2048**3, lambda: x @ x)
 
 
 def _sdpa_flops(query_shape, key_shape, value_shape, *args, out_shape=None, **kwargs) -> int:
@@ -100,7 +90,7 @@ def _model(config: dict) -> WorldModel:
     )
 
 
-def _raw_unroll_rate(model: WorldModel, n: int, batch: int) -> float:
+def _raw_unroll(model: WorldModel, n: int, batch: int) -> Callable[[], None]:
     """The raw limit: the predictor unrolled over random latents in the scoring batch size,
     with no rendering, encoding or objective."""
     c = model.predictor.config
@@ -113,7 +103,7 @@ def _raw_unroll_rate(model: WorldModel, n: int, batch: int) -> float:
         for lo in range(0, n, batch):
             unroll(model.predictor, v[lo : lo + batch], p[lo : lo + batch], a[:, lo : lo + batch])
 
-    return _best_rate(n, raw_unroll)
+    return raw_unroll
 
 
 def _rows(
@@ -165,14 +155,18 @@ def run() -> list[tuple[str, str, float, float, str]]:
     batch = config["scoring"]["batch"]
     n = cands.num_rows
 
-    ours = _best_rate(
-        n, lambda: scorers.score_with_model(model, env, anchors, cands, scorer, batch=batch)
+    ours, raw = best_rates(
+        [
+            rate_of(
+                n, lambda: scorers.score_with_model(model, env, anchors, cands, scorer, batch=batch)
+            ),
+            rate_of(n, _raw_unroll(model, n, batch)),
+        ],
+        SECONDS,
     )
 
-    raw = _raw_unroll_rate(model, n, batch)
-
     few = cands.slice(0, 32)
-    unroll_single = _best_rate(
+    unroll_single = best_rate(
         few.num_rows, lambda: scorers.score_with_model(model, env, anchors, few, scorer, batch=1)
     )
 
@@ -187,7 +181,7 @@ def run() -> list[tuple[str, str, float, float, str]]:
                 model, env, anchors.slice(row, 1), few.slice(i, 1), scorer, batch=1
             )
 
-    naive = _best_rate(few.num_rows, one_at_a_time)
+    naive = best_rate(few.num_rows, one_at_a_time)
     bound = _peak_flops() / _flops_per_candidate(model, batch)
     reach = "within" if naive * GOAL <= bound else "beyond"
     return _rows(ours, raw, bound, naive, unroll_single, reach)

@@ -36,7 +36,8 @@ from arcbench.infra.config import load_yaml
 from arcbench.planning.cem import CEMConfig, plan
 from arcbench.planning.episodes import LatentCost
 from arcbench.runtime import configure_torch
-from bench.bench_scoring import _best_rate, _model
+from bench.bench_scoring import _model
+from bench.timing import best_rate
 
 ANALYTIC = CEMConfig(iterations=30, samples=300, elites=30, horizon=5)
 MASKING = CEMConfig(iterations=5, samples=64, elites=8, horizon=6)  # the paper's masking budget
@@ -109,7 +110,7 @@ def _noise_and_cost(cost, config: CEMConfig) -> None:
 def _rates(cost, config: CEMConfig, plans: int) -> tuple[float, float]:
     ours, peer = _ours(cost, config), _peer(cost, config)
     rate = {
-        name: _best_rate(plans, lambda f=f: [f() for _ in range(plans)])
+        name: best_rate(plans, lambda f=f: [f() for _ in range(plans)])
         for name, f in (("ours", ours), ("peer", peer))
     }
     return rate["ours"], rate["peer"]
@@ -123,7 +124,7 @@ def run() -> list[tuple[str, str, float, float, str]]:
         return ((actions - target) ** 2).sum(dim=(0, 2))
 
     ours, peer = _rates(analytic, ANALYTIC, PLANS)
-    bound = _best_rate(PLANS, lambda: [_noise_and_cost(analytic, ANALYTIC) for _ in range(PLANS)])
+    bound = best_rate(PLANS, lambda: [_noise_and_cost(analytic, ANALYTIC) for _ in range(PLANS)])
     from arcbench.envs.pusht import PushTEnv
 
     model, env = _model(load_yaml("config.yaml")), PushTEnv()
