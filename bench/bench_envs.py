@@ -149,11 +149,13 @@ def _raw_grid(env, rng: np.random.Generator) -> float:
     return len(states) * steps / (time.perf_counter() - start)
 
 
-# The numpy envs' pools execute in milliseconds, where one timing is noise (on this VM the same
-# U-maze execution measured 1.9 to 6.3 ms minutes apart), and PointMaze's in half a second (one
-# timing gave 0.72 and 0.99 of the raw limit in two runs minutes apart): both sides are timed
-# alternately for at least this many seconds each and the best of each is kept (bench.timing).
-FAST_SECONDS = {"pointmaze": 3.0, "wall": 2.0, "umaze": 2.0, "fourrooms": 2.0}
+# One timing is noise on this VM: the numpy envs' pools execute in milliseconds (the same U-maze
+# execution measured 1.9 to 6.3 ms minutes apart), and a single timing of the others gave
+# PointMaze 0.72 and 0.99 of the raw limit minutes apart, MetaWorld 1.69 (its raw loop caught in
+# a slow spell). Both sides are timed alternately for at least this many seconds each and the
+# best of each is kept (bench.timing).
+FAST_SECONDS = {"pointmaze": 3.0, "wall": 2.0, "pusht": 4.0, "metaworld": 4.0}
+FAST_SECONDS |= {"umaze": 2.0, "fourrooms": 2.0}
 
 
 def run() -> list[tuple[str, str, float, float, str]]:
@@ -165,7 +167,7 @@ def run() -> list[tuple[str, str, float, float, str]]:
             [lambda env_name=env_name, pool=pool: _raw(env_name, *pool), _ours(env_name, *pool)],
             seconds,
             at_least=1,
-            warm_up=False,  # a MetaWorld pool executes for seconds: once is its timing
+            warm_up=False,  # nothing to warm: each call builds its env anew
         )
         note = "vs raw step loop"
         if env_name in ("umaze", "fourrooms"):
