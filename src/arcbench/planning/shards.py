@@ -39,14 +39,14 @@ def merge(
     whole = pa.concat_tables([table for _, table in shard_tables])
     keys = [whole.column(k).to_numpy() for k in KEYS]
     order = np.lexsort(keys[::-1])
-    same = np.all([key[order][1:] == key[order][:-1] for key in keys], axis=0)
-    if np.any(same):
-        source = np.repeat(np.arange(len(shard_tables)), [t.num_rows for _, t in shard_tables])[
-            order
-        ][1:][same][0]
-        key = tuple(int(k[order][1:][same][0]) for k in keys)
+    ordered = [key[order] for key in keys]
+    repeats = np.flatnonzero(np.all([k[1:] == k[:-1] for k in ordered], axis=0))
+    if len(repeats):
+        ends = np.cumsum([table.num_rows for _, table in shard_tables])
+        shard = int(np.searchsorted(ends, order[repeats[0] + 1], side="right"))
+        key = tuple(int(k[repeats[0]]) for k in ordered)
         raise ShardError(
-            f"{shard_tables[source][0]}: episode (seed, episode, k) {key} is in two shards"
+            f"{shard_tables[shard][0]}: episode (seed, episode, k) {key} is in two shards"
         )
     columns = {name: whole.column(name).take(order).to_pylist() for name in whole.column_names}
     table = tables.to_bytes(
