@@ -195,13 +195,18 @@ def start_smoke_build(tmp_path_factory: pytest.TempPathFactory) -> SmokeBuild:
 SERIAL_FIXTURES = ("smoke", "slurm_cluster")
 
 
+@pytest.hookimpl(tryfirst=True)  # before `-m` deselects by the markers added here
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Put the users of the shared build and cluster in one xdist group. xdist hands out the
     largest group first (its default `--loadscope-reorder`), so one worker starts the smoke build
-    at once and runs its tests in order, while the other runs everything else."""
+    at once and runs its tests in order, while the other runs everything else. Every user of
+    the smoke build is marked `smoke`, so that `-m "not smoke"` runs the rest without starting
+    the build (a test file need not mark its smoke tests by hand)."""
     for item in items:
         if any(name in item.fixturenames for name in SERIAL_FIXTURES):
             item.add_marker(pytest.mark.xdist_group("serial"))
+        if "smoke" in item.fixturenames:
+            item.add_marker(pytest.mark.smoke)
 
 
 def in_xdist_worker() -> bool:
