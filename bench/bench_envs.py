@@ -154,14 +154,14 @@ def _raw_grid(env, rng: np.random.Generator) -> float:
 # PointMaze 0.72 and 0.99 of the raw limit minutes apart, MetaWorld 1.69 (its raw loop caught in
 # a slow spell). Both sides are timed alternately for at least this many seconds each and the
 # best of each is kept (bench.timing).
-FAST_SECONDS = {"pointmaze": 3.0, "wall": 2.0, "pusht": 4.0, "metaworld": 4.0}
-FAST_SECONDS |= {"umaze": 2.0, "fourrooms": 2.0}
+SECONDS = {"pointmaze": 3.0, "wall": 2.0, "pusht": 4.0, "metaworld": 4.0}
+SECONDS |= {"umaze": 2.0, "fourrooms": 2.0}
 
 
 def run() -> list[tuple[str, str, float, float, str]]:
     rows = []
     for env_name in ANCHORS:
-        seconds = 2 * FAST_SECONDS.get(env_name, 0.0)
+        seconds = 2 * SECONDS[env_name]
         pool = _pool(env_name)
         raw, ours = best_rates(
             [lambda env_name=env_name, pool=pool: _raw(env_name, *pool), _ours(env_name, *pool)],

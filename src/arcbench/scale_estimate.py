@@ -38,12 +38,6 @@ def _data(counts: Counts, env: str) -> float:
     return float(data["trajectories"] * data["length"])
 
 
-def _masking(counts: Counts, env: str) -> float:
-    cl = counts["closed_loop"]
-    plans = len(cl["sweep_ks"]) + (len(cl["seeds"]) - 1) * len(cl["confirm_ks"])
-    return float(cl["episodes"][env] * plans)
-
-
 def _masking_seed(counts: Counts, env: str, seed: str) -> float:
     """One seed's job of the masking study: the sweep's ks on the first seed, else the
     confirmation's."""
@@ -54,13 +48,11 @@ def _masking_seed(counts: Counts, env: str, seed: str) -> float:
 
 # The closed-loop studies run one job per episode seed, and the seeds differ between scales:
 # their jobs are scaled by the time per episode-run over the env's measured seeds, times the
-# target study's runs. rule -> (units of one seed's job, units of the whole study).
-STUDIES: dict[str, tuple[Callable[[Counts, str, str], float], Callable[[Counts, str], float]]] = {
-    "masking_episodes": (_masking_seed, _masking),
-    "cadence_episodes": (
-        lambda c, env, seed: float(c["cadence"]["episodes"][env]),
-        lambda c, env: float(c["cadence"]["episodes"][env] * len(c["cadence"]["seeds"])),
-    ),
+# target study's runs (its seed jobs' units summed). rule -> (the study's config key, the
+# units of one seed's job).
+STUDIES: dict[str, tuple[str, Callable[[Counts, str, str], float]]] = {
+    "masking_episodes": ("closed_loop", _masking_seed),
+    "cadence_episodes": ("cadence", lambda c, env, seed: float(c["cadence"]["episodes"][env])),
 }
 
 
@@ -211,11 +203,14 @@ def _sweep_estimate(jobs: list[Job], measured: Counts, target: Counts) -> float:
 def _study_estimate(rule: str, jobs: list[Job], measured: Counts, target: Counts) -> float:
     """A closed-loop study's seed jobs: per env and model, the measured seconds per
     episode-run times the target study's episode-runs."""
-    seed_units, study_units = STUDIES[rule]
+    study, seed_units = STUDIES[rule]
     spent: dict[tuple[str, str], list[float]] = {}
     for j in jobs:
         env = j.wildcards["env"]
         entry = spent.setdefault((env, j.wildcards["model"]), [0.0, 0.0])
         entry[0] += j.seconds
         entry[1] += seed_units(measured, env, j.wildcards["seed"])
-    return sum(s / units * study_units(target, env) for (env, _), (s, units) in spent.items())
+    return sum(
+        s / units * sum(seed_units(target, env, str(seed)) for seed in target[study]["seeds"])
+        for (env, _), (s, units) in spent.items()
+    )

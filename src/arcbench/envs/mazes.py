@@ -86,12 +86,15 @@ def goal_moves(free: np.ndarray, goals: np.ndarray, cells: np.ndarray) -> np.nda
     goal_node = index[goals[:, 0], goals[:, 1]]  # -1: the goal is a wall cell
     cell_node = index[cells[:, 0], cells[:, 1]]
     out = np.full(len(cells), UNREACHABLE, dtype=np.int64)
-    searched, row = np.unique(goal_node[goal_node >= 0], return_inverse=True)
+    open_goal = goal_node >= 0
+    searched, row = np.unique(goal_node[open_goal], return_inverse=True)
     if not len(searched):
         return out
     moves = shortest_path(graph, directed=True, unweighted=True, indices=searched)
-    wanted = np.flatnonzero((goal_node >= 0) & (cell_node >= 0))
-    found = moves[row[np.flatnonzero(goal_node >= 0).searchsorted(wanted)], cell_node[wanted]]
+    goal_row = np.full(len(goals), -1)
+    goal_row[open_goal] = row  # each cell's goal's row of `moves`
+    wanted = np.flatnonzero(open_goal & (cell_node >= 0))
+    found = moves[goal_row[wanted], cell_node[wanted]]
     reached = np.isfinite(found)
     out[wanted[reached]] = found[reached].astype(np.int64)
     return out
