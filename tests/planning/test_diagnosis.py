@@ -1,5 +1,6 @@
 """The planning diagnosis: the variants it re-plans, the simulator oracle's costs, and that
-its masking-budget model rows are the masking study's episodes re-run."""
+its masking-budget model rows are the masking study's episodes re-run, and that a stopped
+diagnosis resumes with the bytes of one that ran through."""
 
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ from tiny import tiny_model
 
 from arcbench.envs.wall import WallEnv
 from arcbench.formats.tables import ORACLE_OBJECTIVE as SIMULATOR
+from arcbench.infra.resume import Resume
+from arcbench.planning import diagnosis
 from arcbench.planning.cem import CEMConfig
 from arcbench.planning.diagnosis import run_diagnosis, variants
 from arcbench.planning.episodes import SimulatorCost, run_episode
@@ -64,3 +67,30 @@ def test_the_masking_budget_model_rows_are_the_masking_episodes() -> None:
         assert (again.success, again.final_cost) == (r["success"], r["final_cost"])
     official = [r for r in rows if r["budget"] == "official"]
     assert {r["planner_queries"] for r in official} == {OFFICIAL.iterations * OFFICIAL.samples}
+
+
+def test_a_stopped_diagnosis_resumes_with_the_bytes_of_one_that_ran_through(
+    tmp_path, monkeypatch
+) -> None:
+    """Stopped after 5 of its 12 episodes, then rerun with a fresh model and simulator: the 5
+    kept outcomes are read back, not planned, and the table is byte-identical."""
+    spec = StudySpec.from_params(PARAMS)
+    through = run_diagnosis(tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny")
+    resume = Resume(tmp_path / "job")
+    finished = []
+
+    def stop_after_five(n: int) -> None:
+        finished.append(n)
+        if len(finished) == 5:
+            raise KeyboardInterrupt  # what a kill looks like from inside
+
+    with pytest.raises(KeyboardInterrupt):
+        run_diagnosis(
+            tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny", stop_after_five, resume
+        )
+    assert resume.kept() == 5
+    ran = []
+    monkeypatch.setattr(diagnosis, "run_episode", lambda *a: ran.append(a) or run_episode(*a))
+    again = run_diagnosis(tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny", resume=resume)
+    assert len(ran) == 12 - 5
+    assert again == through

@@ -27,8 +27,7 @@ with job(snakemake) as j:
     n = p.diagnosis["episodes"]
     total = n * len(variants(spec, official))
     with tqdm(total=total, desc=f"{spec.env} diagnosis", mininterval=5.0) as bar:
-        table = run_diagnosis(
-            model, env, spec, official, n, p.seed, snakemake.wildcards.model, bar.update
-        )
+        name, kept = snakemake.wildcards.model, j.resume()
+        table = run_diagnosis(model, env, spec, official, n, p.seed, name, bar.update, kept)
     env.close()
     j.write_bytes(snakemake.output[0], table)

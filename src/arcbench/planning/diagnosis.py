@@ -18,8 +18,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from arcbench.envs.base import Env
+import numpy as np
+
+from arcbench.envs.base import Anchor, Env
 from arcbench.formats import tables
+from arcbench.infra.resume import Resume
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig
 from arcbench.planning.episodes import run_episode
@@ -49,6 +52,34 @@ def variants(spec: StudySpec, official: CEMConfig) -> list[Variant]:
     ]
 
 
+# What a diagnosis row keeps of its episode: all a stopped job needs to write the row again.
+OUTCOME = ("success", "final_cost", "planner_queries")
+
+
+def _outcome(
+    model: WorldModel,
+    env: Env,
+    spec: StudySpec,
+    variant: Variant,
+    anchor: Anchor,
+    episode: int,
+    kept: dict[str, np.ndarray] | None,
+) -> dict[str, bool | float | int]:
+    """One episode's outcome: read back from a stopped run of the job, or planned now (the
+    episode depends only on its variant, seed and episode, so the two are the same values)."""
+    if kept is not None:
+        return {
+            "success": bool(kept["success"]),
+            "final_cost": float(kept["final_cost"]),
+            "planner_queries": int(kept["planner_queries"]),
+        }
+    result = run_episode(
+        model, env, anchor, variant.k, variant.planner, spec.steps, variant.objective,
+        spec.seeds[0], episode,
+    )  # fmt: skip
+    return {name: getattr(result, name) for name in OUTCOME}
+
+
 def run_diagnosis(
     model: WorldModel,
     env: Env,
@@ -58,23 +89,26 @@ def run_diagnosis(
     root_seed: int,
     name: str,
     progress: Callable[[int], object] | None = None,
+    resume: Resume | None = None,
 ) -> bytes:
-    """The diagnosis table of one env x model: a row per (variant, episode)."""
+    """The diagnosis table of one env x model: a row per (variant, episode). With `resume`,
+    each episode's outcome is kept as it ends and read back on a rerun (at paper scale the job
+    runs for about an hour)."""
     seed = spec.seeds[0]
     anchors = [episode_anchor(env, root_seed, seed, i, spec.steps) for i in range(episodes)]
     rows: dict[str, list] = {c: [] for c in tables.SCHEMAS["diagnosis"].names}
-    for variant in variants(spec, official):
+    for v, variant in enumerate(variants(spec, official)):
         for i, anchor in enumerate(anchors):
-            result = run_episode(
-                model, env, anchor, variant.k, variant.planner, spec.steps, variant.objective,
-                seed, i,
-            )  # fmt: skip
+            unit = f"variant{v}_episode{i}"
+            kept = resume.load(unit) if resume is not None else None
+            outcome = _outcome(model, env, spec, variant, anchor, i, kept)
+            if resume is not None and kept is None:
+                resume.save(unit, {key: np.asarray(value) for key, value in outcome.items()})
             values = {
                 "env": spec.env, "model": name, "objective": variant.objective,
                 "budget": variant.budget, "iterations": variant.planner.iterations,
                 "samples": variant.planner.samples, "elites": variant.planner.elites,
-                "seed": seed, "episode": i, "k": variant.k, "success": result.success,
-                "final_cost": result.final_cost, "planner_queries": result.planner_queries,
+                "seed": seed, "episode": i, "k": variant.k, **outcome,
             }  # fmt: skip
             for column, value in values.items():
                 rows[column].append(value)
