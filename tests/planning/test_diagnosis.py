@@ -10,7 +10,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 import torch
-from tiny import tiny_model
+from tiny import stop_after, tiny_model
 
 from arcbench.envs.wall import WallEnv
 from arcbench.formats.tables import ORACLE_OBJECTIVE as SIMULATOR
@@ -77,17 +77,8 @@ def test_a_stopped_diagnosis_resumes_with_the_bytes_of_one_that_ran_through(
     spec = StudySpec.from_params(PARAMS)
     through = run_diagnosis(tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny")
     resume = Resume(tmp_path / "job")
-    finished = []
-
-    def stop_after_five(n: int) -> None:
-        finished.append(n)
-        if len(finished) == 5:
-            raise KeyboardInterrupt  # what a kill looks like from inside
-
     with pytest.raises(KeyboardInterrupt):
-        run_diagnosis(
-            tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny", stop_after_five, resume
-        )
+        run_diagnosis(tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny", stop_after(5), resume)
     assert resume.kept() == 5
     ran = []
     monkeypatch.setattr(diagnosis, "run_episode", lambda *a: ran.append(a) or run_episode(*a))

@@ -4,7 +4,7 @@ stopped study resumes with the bytes of one that ran through."""
 from __future__ import annotations
 
 import pytest
-from tiny import tiny_model
+from tiny import stop_after, tiny_model
 
 from arcbench.envs.wall import WallEnv
 from arcbench.infra.resume import Resume
@@ -40,16 +40,8 @@ def test_a_stopped_study_resumes_with_the_bytes_of_one_that_ran_through(tmp_path
     spec = StudySpec.from_params(params)
     through = episode_tables("wall", "tiny", run_study(tiny_model(), WallEnv(), spec, 0))
     resume = Resume(tmp_path / "job")
-
-    finished = []
-
-    def stop_after_three(n: int) -> None:
-        finished.append(n)
-        if len(finished) == 3:
-            raise KeyboardInterrupt  # what a kill looks like from inside
-
     with pytest.raises(KeyboardInterrupt):
-        run_study(tiny_model(), WallEnv(), spec, 0, stop_after_three, resume)
+        run_study(tiny_model(), WallEnv(), spec, 0, stop_after(3), resume)
     assert resume.kept() == 3
     ran = []
     monkeypatch.setattr(study, "run_episode", lambda *a: ran.append(a) or run_episode(*a))

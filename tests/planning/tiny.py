@@ -1,7 +1,10 @@
 """A tiny random world model for the Wall simulator (32-px images, 2-D actions x frameskip 5):
-the planner's tests need a real model and a real simulator, not a good model."""
+the planner's tests need a real model and a real simulator, not a good model. And a progress
+callback that stops a long job part way, as a kill would."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import torch
 
@@ -20,3 +23,16 @@ def tiny_model() -> WorldModel:
     stats = {"action_mean": [0.0] * 10, "action_std": [0.5] * 10, "proprio_mean": [32.0, 32.0],
              "proprio_std": [16.0, 16.0], "frameskip": 5}  # fmt: skip
     return WorldModel(enc, AdaLNPredictor(cfg), ProprioEncoder(2, 8), stats, image_size=32)
+
+
+def stop_after(units: int) -> Callable[[int], None]:
+    """A progress callback that raises KeyboardInterrupt (what a kill looks like from inside)
+    once `units` units have finished: the resume tests' stopped run."""
+    finished = []
+
+    def progress(n: int) -> None:
+        finished.append(n)
+        if len(finished) == units:
+            raise KeyboardInterrupt
+
+    return progress
