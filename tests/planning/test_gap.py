@@ -1,6 +1,6 @@
 """The closed-loop gap's planners on the real Wall simulator with a tiny world model: the mixing
-rule, the online agreement records, raw CEM repeating the masking study's episodes, and the
-config refusing planners that raw CEM does not pair."""
+rule, the online agreement records, raw CEM repeating the masking study's episodes, and a
+stopped planner's job resuming with the bytes of one that ran through."""
 
 from __future__ import annotations
 
@@ -11,13 +11,15 @@ import pytest
 import torch
 from scipy.stats import spearmanr
 from test_action_probe import LINEAR, _pool
-from tiny import tiny_model
+from tiny import stop_after, tiny_model
 
 from arcbench.envs.wall import WallEnv
+from arcbench.infra.resume import Resume
+from arcbench.planning import gap
 from arcbench.planning.action_probe import ProbeCost, fit_probes, prefix_data
 from arcbench.planning.cem import CEMConfig
 from arcbench.planning.episodes import LatentCost, run_episode
-from arcbench.planning.gap import GapCost, GapSpec, mix, run_gap, standardise
+from arcbench.planning.gap import GapCost, GapSpec, gap_tables, mix, run_gap, standardise
 from arcbench.planning.study import episode_anchor
 
 CEM = {"iterations": 2, "samples": 8, "elites": 3, "horizon": 6}
@@ -81,3 +83,24 @@ def test_raw_cem_repeats_the_masking_episode_and_every_iteration_is_recorded(
     assert len(costs[0].spearman) == len(costs[0].agree) == 6 * CEM["iterations"]
     [(*_, probed)], _ = run_gap(model, env, _spec("probe", 1.0), probes, root_seed=0)
     assert probed.states.tobytes() != masking.states.tobytes()  # the probe steers the episode
+
+
+def test_a_stopped_planner_resumes_with_the_bytes_of_one_that_ran_through(
+    probes: dict, tmp_path, monkeypatch
+) -> None:
+    """A mixed planner (its agreement records are part of the row) stopped after 3 of its 4
+    episodes, then rerun with a fresh model and simulator: the kept 3 are read back, not
+    planned, and the table and trajectories are byte-identical."""
+    spec = GapSpec(env="wall", planner="mix", weight=0.5, seeds=(100, 101), episodes=2, k=2,
+                   steps=10, objective="official_l2", cem=CEMConfig(**CEM))  # fmt: skip
+    through = gap_tables(spec, "tiny", *run_gap(tiny_model(), WallEnv(), spec, probes, 0))
+    resume = Resume(tmp_path / "job")
+    with pytest.raises(KeyboardInterrupt):
+        run_gap(tiny_model(), WallEnv(), spec, probes, 0, stop_after(3), resume)
+    assert resume.kept() == 3
+    ran = []
+    planned = gap._gap_episode
+    monkeypatch.setattr(gap, "_gap_episode", lambda *a: ran.append(a) or planned(*a))
+    again = run_gap(tiny_model(), WallEnv(), spec, probes, 0, resume=resume)
+    assert len(ran) == 4 - 3
+    assert gap_tables(spec, "tiny", *again) == through

@@ -31,9 +31,9 @@ with job(snakemake) as j:
     env = make_env(spec.env, p.env_settings)
     total = len(spec.seeds) * spec.episodes
     with tqdm(total=total, desc=f"{spec.env} {spec.planner} episodes", mininterval=5.0) as bar:
-        done, costs = run_gap(model, env, spec, probes, p.seed, bar.update)
+        done, agreements = run_gap(model, env, spec, probes, p.seed, bar.update, j.resume())
     env.close()
-    table, trajectories = gap_tables(spec, snakemake.wildcards.model, done, costs)
+    table, trajectories = gap_tables(spec, snakemake.wildcards.model, done, agreements)
     j.write_bytes(snakemake.output.episodes, table)
     j.write_bytes(snakemake.output.trajectories, trajectories)
     print(f"{spec.env} {spec.planner}: {sum(d[4].success for d in done)}/{len(done)} successes")

@@ -21,12 +21,13 @@ import numpy as np
 import torch
 from scipy.stats import spearmanr
 
-from arcbench.envs.base import Env
+from arcbench.envs.base import Anchor, Env
 from arcbench.formats import tables
+from arcbench.infra.resume import Resume
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.action_probe import ProbeCost
 from arcbench.planning.cem import CEMConfig
-from arcbench.planning.episodes import LatentCost, execute_episode
+from arcbench.planning.episodes import Episode, LatentCost, execute_episode
 from arcbench.planning.study import Done, episode_anchor, episode_columns, trajectory_bytes
 
 
@@ -93,6 +94,41 @@ class GapSpec:
         )
 
 
+@dataclass(frozen=True)
+class Agreement:
+    """What an episode's table row keeps of its GapCost: per CEM iteration, the Spearman
+    correlation of the two costs over the sampled set and whether their argmins agree."""
+
+    spearman: list[float]
+    agree: list[int]
+
+    def as_arrays(self) -> dict[str, np.ndarray]:
+        return {
+            "gap_spearman": np.asarray(self.spearman, dtype=np.float64),
+            "gap_agree": np.asarray(self.agree, dtype=np.int64),
+        }
+
+    @classmethod
+    def from_arrays(cls, kept: dict[str, np.ndarray]) -> Agreement:
+        return cls(kept["gap_spearman"].tolist(), kept["gap_agree"].tolist())
+
+
+def _gap_episode(
+    model: WorldModel,
+    env: Env,
+    spec: GapSpec,
+    probes: dict[int, Any],
+    anchor: Anchor,
+    seed: int,
+    episode: int,
+) -> tuple[Episode, Agreement]:
+    latent = LatentCost(model, env, anchor.goal, spec.objective)
+    probe = ProbeCost(probes, env, model.normalisation, anchor.goal)
+    cost = GapCost(latent, probe, spec.weight)
+    result = execute_episode(model, env, anchor, spec.k, spec.cem, spec.steps, cost, seed, episode)
+    return result, Agreement(cost.spearman, cost.agree)
+
+
 def run_gap(
     model: WorldModel,
     env: Env,
@@ -100,28 +136,34 @@ def run_gap(
     probes: dict[int, Any],
     root_seed: int,
     progress: Callable[[int], object] | None = None,
-) -> tuple[Done, list[GapCost]]:
-    """Every episode of one planner, in table order, and the cost (with its records) each ran
-    under; starts, goals and noise streams are the masking study's (`episode_anchor`,
-    `noise_seed`), so raw CEM repeats its k = 1 episodes exactly."""
-    done, costs = [], []
+    resume: Resume | None = None,
+) -> tuple[Done, list[Agreement]]:
+    """Every episode of one planner, in table order, and the agreement each recorded; starts,
+    goals and noise streams are the masking study's (`episode_anchor`, `noise_seed`), so raw
+    CEM repeats its k = 1 episodes exactly. With `resume`, each episode is kept as it ends and
+    read back on a rerun (it depends only on its seed and episode)."""
+    done, agreements = [], []
     for seed in spec.seeds:
         for i in range(spec.episodes):
             anchor = episode_anchor(env, root_seed, seed, i, spec.steps)
-            latent = LatentCost(model, env, anchor.goal, spec.objective)
-            probe = ProbeCost(probes, env, model.normalisation, anchor.goal)
-            cost = GapCost(latent, probe, spec.weight)
-            result = execute_episode(
-                model, env, anchor, spec.k, spec.cem, spec.steps, cost, seed, i
-            )
+            unit = f"seed{seed}_episode{i}"
+            kept = resume.load(unit) if resume is not None else None
+            if kept is not None:
+                result, agreement = Episode.from_arrays(kept), Agreement.from_arrays(kept)
+            else:
+                result, agreement = _gap_episode(model, env, spec, probes, anchor, seed, i)
+                if resume is not None:
+                    resume.save(unit, {**result.as_arrays(), **agreement.as_arrays()})
             done.append((seed, i, spec.k, anchor, result))
-            costs.append(cost)
+            agreements.append(agreement)
             if progress is not None:
                 progress(1)
-    return done, costs
+    return done, agreements
 
 
-def gap_tables(spec: GapSpec, model: str, done: Done, costs: list[GapCost]) -> tuple[bytes, bytes]:
+def gap_tables(
+    spec: GapSpec, model: str, done: Done, agreements: list[Agreement]
+) -> tuple[bytes, bytes]:
     """The planner's episodes table (schema `gap_episodes`: the masking columns plus the
     planner, its weight and the per-iteration online agreement) and its trajectories."""
     n = len(done)
@@ -129,8 +171,8 @@ def gap_tables(spec: GapSpec, model: str, done: Done, costs: list[GapCost]) -> t
         **episode_columns(spec.env, model, done),
         "planner": [spec.planner] * n,
         "weight": [spec.weight] * n,
-        "spearman": [c.spearman for c in costs],
-        "argmin_agree": [c.agree for c in costs],
+        "spearman": [a.spearman for a in agreements],
+        "argmin_agree": [a.agree for a in agreements],
     }
     table = tables.to_bytes(
         "gap_episodes", columns, metadata={"scorer_class": "deployable", "model_name": model}
