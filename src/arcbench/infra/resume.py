@@ -24,8 +24,9 @@ import io
 import json
 import shutil
 import zipfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -33,6 +34,7 @@ from arcbench.infra.atomicio import atomic_write_bytes
 from arcbench.infra.store import sha256_file
 
 FOLDER = "resume"
+T = TypeVar("T")
 # Reading a unit back makes zipfile load the cp437 codec (member names), so a resumed job would
 # open one interpreter file that a fresh one does not, and the trace's count of them, which the
 # leakage report shows, would differ. Imported here, both runs open the same files.
@@ -87,3 +89,23 @@ class Resume:
     def clear(self) -> None:
         """Called when the job succeeded: its outputs now hold the work."""
         shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def kept_or_run(
+    resume: Resume | None,
+    unit: str,
+    to_arrays: Callable[[T], dict[str, np.ndarray]],
+    from_arrays: Callable[[dict[str, np.ndarray]], T],
+    run: Callable[..., T],
+    *args: Any,
+) -> T:
+    """The unit an earlier, stopped run of the job kept, else `run(*args)`, kept as soon as it
+    ends: the one step every resumable job (closed-loop studies, gap planners, the diagnosis)
+    takes per unit, so that the kept and the computed path are the same code for all of them."""
+    kept = resume.load(unit) if resume is not None else None
+    if kept is not None:
+        return from_arrays(kept)
+    value = run(*args)
+    if resume is not None:
+        resume.save(unit, to_arrays(value))
+    return value

@@ -22,7 +22,7 @@ import numpy as np
 
 from arcbench.envs.base import Anchor, Env
 from arcbench.formats import tables
-from arcbench.infra.resume import Resume
+from arcbench.infra.resume import Resume, kept_or_run
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig
 from arcbench.planning.episodes import run_episode
@@ -57,27 +57,22 @@ OUTCOME = ("success", "final_cost", "planner_queries")
 
 
 def _outcome(
-    model: WorldModel,
-    env: Env,
-    spec: StudySpec,
-    variant: Variant,
-    anchor: Anchor,
-    episode: int,
-    kept: dict[str, np.ndarray] | None,
+    model: WorldModel, env: Env, spec: StudySpec, variant: Variant, anchor: Anchor, episode: int
 ) -> dict[str, bool | float | int]:
-    """One episode's outcome: read back from a stopped run of the job, or planned now (the
-    episode depends only on its variant, seed and episode, so the two are the same values)."""
-    if kept is not None:
-        return {
-            "success": bool(kept["success"]),
-            "final_cost": float(kept["final_cost"]),
-            "planner_queries": int(kept["planner_queries"]),
-        }
+    """One episode's outcome, planned now."""
     result = run_episode(
         model, env, anchor, variant.k, variant.planner, spec.steps, variant.objective,
         spec.seeds[0], episode,
     )  # fmt: skip
     return {name: getattr(result, name) for name in OUTCOME}
+
+
+def _outcome_arrays(outcome: dict[str, bool | float | int]) -> dict[str, np.ndarray]:
+    return {name: np.asarray(value) for name, value in outcome.items()}
+
+
+def _kept_outcome(kept: dict[str, np.ndarray]) -> dict[str, bool | float | int]:
+    return {name: kept[name].item() for name in OUTCOME}  # the Python scalars planned ones are
 
 
 def run_diagnosis(
@@ -99,11 +94,10 @@ def run_diagnosis(
     rows: dict[str, list] = {c: [] for c in tables.SCHEMAS["diagnosis"].names}
     for v, variant in enumerate(variants(spec, official)):
         for i, anchor in enumerate(anchors):
-            unit = f"variant{v}_episode{i}"
-            kept = resume.load(unit) if resume is not None else None
-            outcome = _outcome(model, env, spec, variant, anchor, i, kept)
-            if resume is not None and kept is None:
-                resume.save(unit, {key: np.asarray(value) for key, value in outcome.items()})
+            outcome = kept_or_run(
+                resume, f"variant{v}_episode{i}", _outcome_arrays, _kept_outcome, _outcome,
+                model, env, spec, variant, anchor, i,
+            )  # fmt: skip
             values = {
                 "env": spec.env, "model": name, "objective": variant.objective,
                 "budget": variant.budget, "iterations": variant.planner.iterations,

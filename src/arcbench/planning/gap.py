@@ -23,7 +23,7 @@ from scipy.stats import spearmanr
 
 from arcbench.envs.base import Anchor, Env
 from arcbench.formats import tables
-from arcbench.infra.resume import Resume
+from arcbench.infra.resume import Resume, kept_or_run
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.action_probe import ProbeCost
 from arcbench.planning.cem import CEMConfig
@@ -129,6 +129,14 @@ def _gap_episode(
     return result, Agreement(cost.spearman, cost.agree)
 
 
+def _episode_arrays(run: tuple[Episode, Agreement]) -> dict[str, np.ndarray]:
+    return {**run[0].as_arrays(), **run[1].as_arrays()}
+
+
+def _kept_episode(kept: dict[str, np.ndarray]) -> tuple[Episode, Agreement]:
+    return Episode.from_arrays(kept), Agreement.from_arrays(kept)
+
+
 def run_gap(
     model: WorldModel,
     env: Env,
@@ -147,13 +155,10 @@ def run_gap(
         for i in range(spec.episodes):
             anchor = episode_anchor(env, root_seed, seed, i, spec.steps)
             unit = f"seed{seed}_episode{i}"
-            kept = resume.load(unit) if resume is not None else None
-            if kept is not None:
-                result, agreement = Episode.from_arrays(kept), Agreement.from_arrays(kept)
-            else:
-                result, agreement = _gap_episode(model, env, spec, probes, anchor, seed, i)
-                if resume is not None:
-                    resume.save(unit, {**result.as_arrays(), **agreement.as_arrays()})
+            result, agreement = kept_or_run(
+                resume, unit, _episode_arrays, _kept_episode, _gap_episode,
+                model, env, spec, probes, anchor, seed, i,
+            )  # fmt: skip
             done.append((seed, i, spec.k, anchor, result))
             agreements.append(agreement)
             if progress is not None:

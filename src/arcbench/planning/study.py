@@ -21,7 +21,7 @@ import numpy as np
 from arcbench import runtime
 from arcbench.envs.base import Anchor, Env
 from arcbench.formats import arrays, tables
-from arcbench.infra.resume import Resume
+from arcbench.infra.resume import Resume, kept_or_run
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.cem import CEMConfig, PlanningError
 from arcbench.planning.episodes import Episode, replay, run_episode
@@ -112,15 +112,10 @@ def run_study(
     done = []
     for seed, episode, k in spec.runs():
         anchor, unit = anchors[(seed, episode)], f"seed{seed}_episode{episode}_k{k}"
-        kept = resume.load(unit) if resume is not None else None
-        if kept is not None:
-            result = Episode.from_arrays(kept)
-        else:
-            result = run_episode(
-                model, env, anchor, k, spec.planner, spec.steps, spec.objective, seed, episode
-            )
-            if resume is not None:
-                resume.save(unit, result.as_arrays())
+        result = kept_or_run(
+            resume, unit, Episode.as_arrays, Episode.from_arrays, run_episode,
+            model, env, anchor, k, spec.planner, spec.steps, spec.objective, seed, episode,
+        )  # fmt: skip
         done.append((seed, episode, k, anchor, result))
         if progress is not None:
             progress(1)
