@@ -14,7 +14,7 @@ with job(snakemake) as j:
     images = np.load(snakemake.input.data)["images"]  # [trajectories, frames, H, W, 3]
     desc = f"encoder steps ({settings['objective']})"
     with tqdm(total=encoder_steps(settings), desc=desc, mininterval=5.0) as bar:
-        encoder = train_local_encoder(images, settings, bar.update)
+        encoder = train_local_encoder(images, settings, bar.update, j.resume())
     j.write_bytes(snakemake.output[0], save_bytes(state_parts(encoder)))
     n_params = sum(p.numel() for p in encoder.parameters())
     print(f"encoder: {n_params} parameters, {images.shape[0] * images.shape[1]} frames")

@@ -20,6 +20,6 @@ with job(snakemake) as j:
     total = predictor_steps(data, settings)
     with tqdm(total=total, desc="predictor steps", mininterval=5.0) as bar:
         checkpoint = train_local_predictor(
-            data, stats, load_file(snakemake.input.encoder), settings, bar.update
+            data, stats, load_file(snakemake.input.encoder), settings, bar.update, j.resume()
         )
     j.write_bytes(snakemake.output[0], save_bytes(checkpoint))

@@ -29,7 +29,13 @@ with job(snakemake) as j:
         ) as steps,
     ):
         checkpoint = train_swap_predictor(
-            data, stats, snakemake.input.encoder, env, settings, (encoded.update, steps.update)
+            data,
+            stats,
+            snakemake.input.encoder,
+            env,
+            settings,
+            (encoded.update, steps.update),
+            j.resume(),
         )
     env.close()
     j.write_bytes(snakemake.output[0], save_bytes(checkpoint))

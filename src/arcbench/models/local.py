@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from arcbench.infra.resume import Resume
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig
 from arcbench.models.normalisation import Normalisation
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
@@ -35,11 +36,15 @@ def encoder_steps(settings: dict[str, Any]) -> int:
 
 
 def train_local_encoder(
-    images: np.ndarray, settings: dict[str, Any], progress: Progress = None
+    images: np.ndarray,
+    settings: dict[str, Any],
+    progress: Progress = None,
+    resume: Resume | None = None,
 ) -> DinoVisionTransformer:
     """Pre-train one encoder variant on a dataset's images [trajectories, frames, H, W, 3]:
     `image` (masked latents vs an EMA target, on frames), `video` (two-frame clips with tube
-    masks) or `none` (the random-init frozen control)."""
+    masks) or `none` (the random-init frozen control). `resume`: the job's, where the loop keeps
+    its state."""
     config = ViTConfig(**settings["arch"])
     steps, batch, lr, seed, device = (
         settings[k] for k in ("steps", "batch", "lr", "seed", "device")
@@ -47,9 +52,11 @@ def train_local_encoder(
     objective = settings["objective"]
     if objective == "image":
         frames = images.reshape(-1, *images.shape[-3:])
-        return pretrain_encoder(frames, config, steps, batch, lr, seed, progress, device)
+        return pretrain_encoder(frames, config, steps, batch, lr, seed, progress, device, resume)
     if objective == "video":
-        return pretrain_video_encoder(images, config, steps, batch, lr, seed, progress, device)
+        return pretrain_video_encoder(
+            images, config, steps, batch, lr, seed, progress, device, resume
+        )
     return random_encoder(config, seed)
 
 
@@ -81,6 +88,7 @@ def fit_predictor(
     config: Any,
     settings: dict[str, Any],
     progress: Progress = None,
+    resume: Resume | None = None,
 ) -> tuple[torch.nn.Module, ProprioEncoder]:
     """Train a built predictor (either family; `config` gives its proprio dims) and a fresh
     proprio encoder on a dataset's frozen latents and `training_arrays`, with the settings'
@@ -99,6 +107,7 @@ def fit_predictor(
         rollout_steps=settings["rollout_steps"],
         progress=progress,
         device=settings["device"],
+        resume=resume,
     )
 
 
@@ -108,9 +117,11 @@ def train_local_predictor(
     encoder_state: dict[str, torch.Tensor],
     settings: dict[str, Any],
     progress: Progress = None,
+    resume: Resume | None = None,
 ) -> dict[str, Any]:
     """Train the AdaLN predictor on the frozen encoder's latents of a dataset; the checkpoint
-    parts in the released layout, plus `arch` and the dataset's normalisation `stats`."""
+    parts in the released layout, plus `arch` and the dataset's normalisation `stats`.
+    `resume`: the job's, where the training loop keeps its state."""
     encoder_arch = settings["encoder_arch"]
     encoder = DinoVisionTransformer(ViTConfig(**encoder_arch))
     encoder.load_state_dict(encoder_state)
@@ -125,7 +136,7 @@ def train_local_predictor(
         **settings["arch"],
     )
     predictor, proprio_encoder = fit_predictor(
-        latents, actions, proprio, AdaLNPredictor(config), config, settings, progress
+        latents, actions, proprio, AdaLNPredictor(config), config, settings, progress, resume
     )
     return {
         "predictor": state_parts(predictor),

@@ -23,6 +23,7 @@ import numpy as np
 import torch
 
 from arcbench.envs.base import Env
+from arcbench.infra.resume import Resume
 from arcbench.models.backbones import token_grid
 from arcbench.models.local import Progress, fit_predictor, state_parts, training_arrays
 from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
@@ -60,10 +61,12 @@ def train_swap_predictor(
     env: Env,
     settings: dict[str, Any],
     progress: tuple[Progress, Progress] = (None, None),
+    resume: Resume | None = None,
 ) -> dict[str, Any]:
     """Train the DINO-WM predictor of `settings["arch"]` on the frozen released encoder at
     `encoder_path`; the checkpoint parts in the released DINO-WM layout plus `arch` and
-    `stats`. `progress`: callbacks for frames encoded, then optimiser steps."""
+    `stats`. `progress`: callbacks for frames encoded, then optimiser steps. `resume`: the
+    job's, where the training loop keeps its state (the encoding is redone on a rerun)."""
     arch = settings["arch"]
     dims = {k: v for k, v in arch["predictor"].items() if k != "family"}
     config = DinoWMConfig(**{**dims, "grid": tuple(dims["grid"])})
@@ -81,7 +84,7 @@ def train_swap_predictor(
     del encoder, images
     actions, proprio = training_arrays(data, stats)
     predictor, proprio_encoder = fit_predictor(
-        latents, actions, proprio, DinoWMPredictor(config), config, settings, progress[1]
+        latents, actions, proprio, DinoWMPredictor(config), config, settings, progress[1], resume
     )
     return {
         "predictor": state_parts(predictor.predictor),

@@ -12,7 +12,9 @@
    loss (the last prediction fed back, as JEPA-WM's 2-step rollout training).
 
 Everything is seeded through `torch.Generator`s derived from the config seed; with the thread
-count fixed and deterministic algorithms on, the same config gives the same weights.
+count fixed and deterministic algorithms on, the same config gives the same weights. Each loop
+keeps its state in the job's resume folder as it goes (`arcbench.models.training_state`), so a
+stopped job goes on where it was and still ends with those weights.
 """
 
 from __future__ import annotations
@@ -26,10 +28,13 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from arcbench.infra.resume import Resume
 from arcbench.models.dinov2 import DinoVisionTransformer, ViTConfig, normalise_images
 from arcbench.models.predictor_adaln import ProprioEncoder
+from arcbench.models.training_state import TrainingState
 
 Progress = Callable[[int], None] | None
+KEEPS = 20  # how many times an encoder's pre-training keeps its state (at even steps)
 
 
 def init_weights(module: nn.Module, generator: torch.Generator) -> None:
@@ -80,6 +85,21 @@ def _step(opt: torch.optim.Optimizer, loss: torch.Tensor, lr: float, step: int, 
     opt.step()
 
 
+def _resumed(state: TrainingState, progress: Progress, per_unit: int = 1) -> int:
+    """Where a loop starts: the units a stopped run kept (0 if none), shown on the progress bar."""
+    done = state.restore()
+    if progress is not None and done:
+        progress(done * per_unit)
+    return done
+
+
+def _done(state: TrainingState, done: int, progress: Progress) -> None:
+    """After an encoder step: keep the state when due, advance the progress bar."""
+    state.keep(done)
+    if progress is not None:
+        progress(1)
+
+
 @torch.no_grad()
 def _ema(teacher: nn.Module, student: nn.Module, step: int, total: int) -> None:
     """EMA target update with the momentum rising 0.996 -> 1 on a cosine."""
@@ -97,6 +117,7 @@ def pretrain_encoder(
     seed: int,
     progress: Progress = None,
     device: str = "cpu",
+    resume: Resume | None = None,
 ) -> DinoVisionTransformer:
     """Masked-latent pre-training against an EMA target; returns the (frozen) EMA encoder.
 
@@ -114,8 +135,10 @@ def pretrain_encoder(
     head.to(device)
     params = list(student.parameters()) + list(head.parameters())
     opt = torch.optim.AdamW(params, lr=lr, weight_decay=0.05)
+    parts = {"student": student, "teacher": teacher, "head": head}
+    state = TrainingState(resume, parts, opt, gen, "steps", steps // KEEPS)
     grid = config.img_size // config.patch_size
-    for step in range(steps):
+    for step in range(_resumed(state, progress), steps):
         idx = torch.randint(0, len(images), (batch,), generator=gen).numpy()
         x = normalise_images(torch.from_numpy(images[idx]).to(device))
         masks = block_masks(batch, grid, gen).to(device)
@@ -125,8 +148,7 @@ def pretrain_encoder(
         loss = F.mse_loss(pred[masks], target[masks])
         _step(opt, loss, lr, step, steps)
         _ema(teacher, student, step, steps)
-        if progress is not None:
-            progress(1)
+        _done(state, step + 1, progress)
     return teacher.cpu().eval()
 
 
@@ -159,6 +181,7 @@ def pretrain_video_encoder(
     seed: int,
     progress: Progress = None,
     device: str = "cpu",
+    resume: Resume | None = None,
 ) -> DinoVisionTransformer:
     """The V-JEPA role: the same frame encoder, pre-trained on two-frame clips with a
     spatio-temporal masked-latent objective. The same block is masked in both frames (a tube),
@@ -181,9 +204,11 @@ def pretrain_video_encoder(
     opt = torch.optim.AdamW(
         [*student.parameters(), *head.parameters(), frame_embed], lr=lr, weight_decay=0.05
     )
+    parts = {"student": student, "teacher": teacher, "head": head, "frame_embed": frame_embed}
+    state = TrainingState(resume, parts, opt, gen, "steps", steps // KEEPS)
     grid = config.img_size // config.patch_size
     n_traj, n_frames = clips.shape[:2]
-    for step in range(steps):
+    for step in range(_resumed(state, progress), steps):
         traj = torch.randint(0, n_traj, (batch,), generator=gen).numpy()
         first = torch.randint(0, n_frames - 1, (batch,), generator=gen).numpy()
         pair = np.stack([clips[traj, first], clips[traj, first + 1]], axis=1)  # [B, 2, H, W, 3]
@@ -197,8 +222,7 @@ def pretrain_video_encoder(
         loss = F.mse_loss(head["out"](mixed)[masks], target[masks])
         _step(opt, loss, lr, step, steps)
         _ema(teacher, student, step, steps)
-        if progress is not None:
-            progress(1)
+        _done(state, step + 1, progress)
     return teacher.cpu().eval()
 
 
@@ -258,6 +282,11 @@ def _window_loss(
     return loss
 
 
+def _windows(n_traj: int, n_frames: int, span: int) -> np.ndarray:
+    """int64 [W, 2]: (trajectory, first frame) of every training window of `span + 1` frames."""
+    return np.array([(t, s) for t in range(n_traj) for s in range(n_frames - span)], dtype=np.int64)
+
+
 def train_predictor(
     latents: np.ndarray,
     proprio: np.ndarray,
@@ -272,6 +301,7 @@ def train_predictor(
     rollout_steps: int = 2,
     progress: Progress = None,
     device: str = "cpu",
+    resume: Resume | None = None,
 ) -> tuple[nn.Module, ProprioEncoder]:
     """Initialise and train a predictor (JEPA-WM's AdaLN, or DINO-WM's ViT on the encoder
     swap's released backbones: the same call) with its proprio encoder on all windows of
@@ -291,17 +321,18 @@ def train_predictor(
     )
     span = hist + rollout_steps - 1
     n_traj, n_frames = latents.shape[:2]
-    windows = np.array(
-        [(t, s) for t in range(n_traj) for s in range(n_frames - span)], dtype=np.int64
-    )
+    windows = _windows(n_traj, n_frames, span)
     tokens = latents.shape[2]
     z_all = torch.from_numpy(latents)
     p_all = torch.from_numpy(proprio).float()
     a_all = torch.from_numpy(actions).float()
     steps_per_epoch = max(1, len(windows) // batch)
     total = epochs * steps_per_epoch
-    step = 0
-    for _ in range(epochs):
+    parts = {"predictor": predictor, "prop_enc": prop_enc}
+    state = TrainingState(resume, parts, opt, gen, "epochs")
+    first = _resumed(state, progress, steps_per_epoch)  # kept at epoch ends: the order is drawn
+    step = first * steps_per_epoch
+    for epoch in range(first, epochs):
         order = torch.randperm(len(windows), generator=gen).numpy()
         for k in range(steps_per_epoch):
             sel = windows[order[k * batch : (k + 1) * batch]]
@@ -314,4 +345,5 @@ def train_predictor(
             step += 1
             if progress is not None:
                 progress(1)
+        state.keep(epoch + 1)
     return predictor.cpu().eval(), prop_enc.cpu().eval()
