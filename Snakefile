@@ -21,6 +21,7 @@ include: "workflow/rules/tables.smk"
 include: "workflow/rules/closed_loop.smk"
 include: "workflow/rules/cadence.smk"
 include: "workflow/rules/gap.smk"
+include: "workflow/rules/lewm.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 

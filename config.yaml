@@ -75,6 +75,19 @@ local_models:
   predictor_batch: 32
   hist: 3 # frames of context in predictor training (num_hist)
   rollout_steps: 2 # JEPA-WM's multi-step rollout loss
+# The end-to-end JEPA in LeWorldModel's recipe (model `lewm`, arcbench.models.lewm; docs/lewm.md):
+# encoder, BatchNorm projector and predictor trained together from pixels with next-embedding
+# MSE plus SIGReg, on a dataset of its own (scales.*.lewm.datasets). Sizes and budget were chosen
+# on training loss, held-out prediction error and k=1 success on the development episodes
+# (`dev`, seeds disjoint from every pool and closed-loop seed), never on a reported table.
+lewm:
+  arch: {channels: [32, 64, 128, 128], hidden: 256, latent: 32, pred_hidden: 256, pred_depth: 3}
+  batch: 64
+  lr: 0.001
+  rollout_steps: 3 # the predictor unrolled on its own outputs for this many chunks in training
+  sigreg: {weight: 0.09, projections: 256, knots: 17} # LeWM's released weight; its 17 knots
+  val_fraction: 0.05 # the dataset's last trajectories, held out for the prediction errors
+  dev_seed: 300 # the development episodes' seed (model selection only; disjoint from every other)
 # Which pools are scored, by which latent objectives (all deployable).
 scoring:
   envs: [pusht, metaworld, pointmaze, wall]
@@ -194,6 +207,10 @@ closed_loop:
   objective: official_l2
   steps: {pointmaze: 30, pusht: 30, wall: 30, metaworld: 100} # env steps, the official episode lengths
   diagnosis_envs: [pointmaze, pusht] # the planning diagnosis (why k=1 sits near the floor): the paper's domains
+  # The local model families the closed-loop studies and the diagnosis run under `models: local`:
+  # `local` (the JEPA-WM-layout stand-in) and `lewm` (the end-to-end JEPA). Under `models:
+  # official` the released models run instead.
+  local_families: [local, lewm]
 # The encoder-swap cadence audit (Table 7, Figure 6): the closed loop with each local backbone
 # of the encoder swap (Push-T, MetaWorld), predictor, objective and CEM budget held fixed; the
 # k1/k6 ratio is "degenerate" where k=6 success is 0 or k=1 success is below `floor`.
@@ -224,6 +241,14 @@ scales:
       fourrooms: {test: {seeds: [0, 1], anchors: 4}}
       umaze_straddle: {test: {seeds: [0], anchors: 8}}
       fourrooms_straddle: {test: {seeds: [0, 1], anchors: 4}}
+    lewm: # the end-to-end JEPA's dataset and optimiser steps per env, and its development episodes
+      dev_episodes: 1
+      steps: {pointmaze: 4, wall: 4, pusht: 4, metaworld: 4}
+      datasets:
+        pointmaze: {trajectories: 8, length: 30}
+        wall: {trajectories: 8, length: 30}
+        pusht: {trajectories: 8, length: 30}
+        metaworld: {trajectories: 8, length: 30}
     datasets: # trajectories x env steps per env (images every frameskip-th step)
       pointmaze: {trajectories: 8, length: 30}
       wall: {trajectories: 8, length: 30}
@@ -249,6 +274,14 @@ scales:
       fourrooms: {test: {seeds: [0, 1], anchors: 64}}
       umaze_straddle: {test: {seeds: [0], anchors: 128}}
       fourrooms_straddle: {test: {seeds: [0, 1], anchors: 64}}
+    lewm:
+      dev_episodes: 24
+      steps: {pointmaze: 1500, wall: 1500, pusht: 1500, metaworld: 1500}
+      datasets:
+        pointmaze: {trajectories: 3000, length: 50}
+        wall: {trajectories: 3000, length: 50}
+        pusht: {trajectories: 1000, length: 50}
+        metaworld: {trajectories: 600, length: 50}
     datasets:
       pointmaze: {trajectories: 400, length: 50}
       wall: {trajectories: 400, length: 50}
@@ -274,6 +307,14 @@ scales:
       fourrooms: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
       umaze_straddle: {test: {seeds: [0], anchors: 256}}
       fourrooms_straddle: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
+    lewm:
+      dev_episodes: 24
+      steps: {pointmaze: 1500, wall: 1500, pusht: 1500, metaworld: 1500}
+      datasets:
+        pointmaze: {trajectories: 3000, length: 50}
+        wall: {trajectories: 3000, length: 50}
+        pusht: {trajectories: 1000, length: 50}
+        metaworld: {trajectories: 600, length: 50}
     datasets: # the default's (see training above)
       pointmaze: {trajectories: 400, length: 50}
       wall: {trajectories: 400, length: 50}

@@ -30,6 +30,14 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "encoder": ("model", "results/models/{env}/{variant}/encoder.pth"),
     "predictor": ("model", "results/models/{env}/{variant}/predictor.pth"),
     "predictor_epochs": ("model", "results/models/{env}/{variant}/predictor_ep{epochs}.pth"),
+    # the end-to-end JEPA (arcbench.models.lewm): its own dataset, its two checkpoint files and
+    # its training report; its development episodes (model selection, never a reported table)
+    "lewm_dataset": ("dataset", "results/datasets/{env}/lewm/data.npz"),
+    "lewm_dataset_stats": ("dataset", "results/datasets/{env}/lewm/stats.json"),
+    "lewm_encoder": ("model", "results/models/{env}/lewm/encoder.pth"),
+    "lewm_predictor": ("model", "results/models/{env}/lewm/predictor.pth"),
+    "lewm_training": ("model", "results/models/{env}/lewm/training.json"),
+    "lewm_dev": ("episodes", "results/closed_loop/development/{env}/{model}/episodes.parquet"),
     # the official encoder swap's predictor on a released frozen backbone
     "swap_predictor": ("model", "results/models/{env}/swap/{backbone}/predictor.pth"),
     "scores": ("scores", "results/scores/{env}/{split}/{model}/{scorer}.parquet"),

@@ -54,7 +54,9 @@ def test_the_oracle_cost_is_the_true_cost_of_executing_each_sample() -> None:
 
 def test_the_masking_budget_model_rows_are_the_masking_episodes() -> None:
     model, env, spec = tiny_model(), WallEnv(), StudySpec.from_params(PARAMS)
-    table = pq.read_table(io.BytesIO(run_diagnosis(model, env, spec, OFFICIAL, 2, 0, "tiny")))
+    table = pq.read_table(
+        io.BytesIO(run_diagnosis(model, env, spec, variants(spec, OFFICIAL), 2, 0, "tiny"))
+    )
     rows = table.to_pylist()
     assert len(rows) == 6 * 2 and {r["seed"] for r in rows} == {100}
     for r in rows:
@@ -75,13 +77,25 @@ def test_a_stopped_diagnosis_resumes_with_the_bytes_of_one_that_ran_through(
     """Stopped after 5 of its 12 episodes, then rerun with a fresh model and simulator: the 5
     kept outcomes are read back, not planned, and the table is byte-identical."""
     spec = StudySpec.from_params(PARAMS)
-    through = run_diagnosis(tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny")
+    through = run_diagnosis(tiny_model(), WallEnv(), spec, variants(spec, OFFICIAL), 2, 0, "tiny")
     resume = Resume(tmp_path / "job")
     with pytest.raises(KeyboardInterrupt):
-        run_diagnosis(tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny", stop_after(5), resume)
+        run_diagnosis(
+            tiny_model(),
+            WallEnv(),
+            spec,
+            variants(spec, OFFICIAL),
+            2,
+            0,
+            "tiny",
+            stop_after(5),
+            resume,
+        )
     assert resume.kept() == 5
     ran = []
     monkeypatch.setattr(diagnosis, "run_episode", lambda *a: ran.append(a) or run_episode(*a))
-    again = run_diagnosis(tiny_model(), WallEnv(), spec, OFFICIAL, 2, 0, "tiny", resume=resume)
+    again = run_diagnosis(
+        tiny_model(), WallEnv(), spec, variants(spec, OFFICIAL), 2, 0, "tiny", resume=resume
+    )
     assert len(ran) == 12 - 5
     assert again == through

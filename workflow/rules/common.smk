@@ -76,6 +76,12 @@ P = layout.PATHS  # every results path template (arcbench.layout)
 path = layout.path
 SCALE = config["scale"]
 MODEL = "local" if config["models"] == "local" else "official"
+# The models the closed-loop studies and the diagnosis run: the configured local families (the
+# stand-in `local`, the end-to-end JEPA `lewm`), or the released models.
+CLOSED_LOOP_MODELS = (
+    config["closed_loop"]["local_families"] if MODEL == "local" else [MODEL]
+)
+LEWM = "lewm" in CLOSED_LOOP_MODELS
 # A relative lock folder is the checkout's (committed locks), whatever the working directory;
 # it stays relative when the working directory is the checkout, so that run records (which
 # name their inputs) are the same in every clone.
@@ -112,12 +118,20 @@ def fingerprint(script, *modules):
     return code_fingerprint(str(REPO / "workflow" / "scripts" / script), *modules)
 
 
+# Model families whose loader `load_world_model` imports by name (FAMILY_LOADERS): part of the
+# fingerprint of their own models' jobs only, so an edit to the end-to-end JEPA reruns its chain
+# and no stand-in job.
+MODEL_MODULES = {"lewm": ("arcbench.models.lewm",)}
+
+
 def env_fingerprint(script):
-    """Per-env code fingerprint: the script's imports plus the simulator module of {env}, so an
-    edit to one simulator reruns that env's jobs only."""
+    """Per-env code fingerprint: the script's imports plus the simulator module of {env} (and the
+    model family's modules of {model}, where it has some), so an edit to one simulator reruns
+    that env's jobs only."""
 
     def code(wildcards):
-        return fingerprint(script, ENV_MODULES[wildcards.env])
+        family = MODEL_MODULES.get(getattr(wildcards, "model", None), ())
+        return fingerprint(script, ENV_MODULES[wildcards.env], *family)
 
     return code
 
@@ -141,7 +155,7 @@ wildcard_constraints:
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
     model="|".join(
-        ["local", "local_vjepa", "local_random", "local_ep[0-9]+", "official"]
+        ["local", "local_vjepa", "local_random", "local_ep[0-9]+", "lewm", "official"]
         + [f"official_{name}" for name in OFFICIAL_SWAP]
         + list(PLUGINS)
         + ["probe", "diagnostic", "masking", "cadence", "gap"]

@@ -99,5 +99,6 @@ def all_targets():
         + table_outputs("closed_loop_gap", "vjepa_masking")
         + (table_outputs("plugin_audits") if PLUGINS else [])
         + (table_outputs("plugin_masking") if planning_plugins() else [])
+        + (table_outputs("lewm_audits", "lewm_development") if LEWM else [])
         + [path(f"figure_{ext}", figure=f) for f in figures for ext in ("pdf", "png")]
     )

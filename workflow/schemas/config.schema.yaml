@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, scoring, official, audits, probe, budget, examples, closed_loop, cadence, gap, topology]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, lewm, scoring, official, audits, probe, budget, examples, closed_loop, cadence, gap, topology]
 properties:
   scale:
     description: which counts to use
@@ -91,8 +91,25 @@ properties:
       ".*":
         type: object
         additionalProperties: false
-        required: [pools, datasets, training, closed_loop, cadence, gap]
+        required: [pools, datasets, training, closed_loop, cadence, gap, lewm]
         properties:
+          lewm:
+            description: the end-to-end JEPA (model lewm) - optimiser steps and its own dataset per env
+            type: object
+            additionalProperties: false
+            required: [steps, datasets, dev_episodes]
+            properties:
+              dev_episodes: {description: development episodes (k=1 at the masking budget, model and oracle), type: integer, minimum: 1}
+              steps: {type: object, additionalProperties: {type: integer, minimum: 1}}
+              datasets:
+                type: object
+                additionalProperties:
+                  type: object
+                  additionalProperties: false
+                  required: [trajectories, length]
+                  properties:
+                    trajectories: {type: integer, minimum: 2}
+                    length: {type: integer, minimum: 5}
           gap:
             description: the closed-loop gap - episodes per closed-loop seed for each planner (raw must run at least every other planner's)
             type: object
@@ -184,6 +201,35 @@ properties:
                     properties:
                       seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
                       anchors: {type: integer, minimum: 1}
+  lewm:
+    description: the end-to-end JEPA in LeWorldModel's recipe (arcbench.models.lewm) - its dims, optimiser, unroll length, SIGReg and the development episodes used to choose them
+    type: object
+    additionalProperties: false
+    required: [arch, batch, lr, rollout_steps, sigreg, val_fraction, dev_seed]
+    properties:
+      arch:
+        type: object
+        additionalProperties: false
+        required: [channels, hidden, latent, pred_hidden, pred_depth]
+        properties:
+          channels: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
+          hidden: {type: integer, minimum: 1}
+          latent: {type: integer, minimum: 1}
+          pred_hidden: {type: integer, minimum: 1}
+          pred_depth: {type: integer, minimum: 1}
+      batch: {type: integer, minimum: 2}
+      lr: {type: number, exclusiveMinimum: 0}
+      rollout_steps: {type: integer, minimum: 1}
+      sigreg:
+        type: object
+        additionalProperties: false
+        required: [weight, projections, knots]
+        properties:
+          weight: {type: number, minimum: 0}
+          projections: {type: integer, minimum: 1}
+          knots: {type: integer, minimum: 3}
+      val_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      dev_seed: {description: the development episodes' seed, for model selection (disjoint from every pool and closed-loop seed), type: integer, minimum: 0}
   local_models:
     type: object
     additionalProperties: false
@@ -306,8 +352,9 @@ properties:
     description: the closed-loop masking study (Table 6, Figure 5); counts per scale in scales.<scale>.closed_loop
     type: object
     additionalProperties: false
-    required: [envs, objective, steps, diagnosis_envs]
+    required: [envs, objective, steps, diagnosis_envs, local_families]
     properties:
+      local_families: {description: "the local model families the closed-loop studies and the diagnosis run under models: local (local: the JEPA-WM-layout stand-in; lewm: the end-to-end JEPA)", type: array, items: {enum: [local, lewm]}, minItems: 1, uniqueItems: true}
       envs: {type: array, items: {enum: [pointmaze, wall, pusht, metaworld]}, minItems: 1, uniqueItems: true}
       objective: {enum: [official_l2, l1, repr_sim]}
       diagnosis_envs: {type: array, items: {enum: [pointmaze, wall, pusht, metaworld]}, uniqueItems: true}

@@ -25,9 +25,9 @@ with job(snakemake) as j:
     )
     env = make_env(spec.env, p.env_settings)
     n = p.diagnosis["episodes"]
-    total = n * len(variants(spec, official))
-    with tqdm(total=total, desc=f"{spec.env} diagnosis", mininterval=5.0) as bar:
+    planned = variants(spec, official)
+    with tqdm(total=n * len(planned), desc=f"{spec.env} diagnosis", mininterval=5.0) as bar:
         name, kept = snakemake.wildcards.model, j.resume()
-        table = run_diagnosis(model, env, spec, official, n, p.seed, name, bar.update, kept)
+        table = run_diagnosis(model, env, spec, planned, n, p.seed, name, bar.update, kept)
     env.close()
     j.write_bytes(snakemake.output[0], table)

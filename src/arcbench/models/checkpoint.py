@@ -70,9 +70,10 @@ def load_into(module: nn.Module, state: dict[str, torch.Tensor], source: str) ->
     module.load_state_dict(state, strict=True)
 
 
-def released_parts(path: str | Path) -> dict[str, Any]:
-    """The parts of a released (or local) predictor checkpoint, `state_encoder` renamed."""
-    ckpt = load_file(path)
+def released_parts(path: str | Path, ckpt: Any = None) -> dict[str, Any]:
+    """The parts of a released (or local) predictor checkpoint, `state_encoder` renamed
+    (`ckpt`: the file's contents where the caller has read them already)."""
+    ckpt = load_file(path) if ckpt is None else ckpt
     if not isinstance(ckpt, dict):
         raise CheckpointError(f"{path}: expected a dict checkpoint, got {type(ckpt).__name__}")
     if "proprio_encoder" not in ckpt and "state_encoder" in ckpt:

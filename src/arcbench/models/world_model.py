@@ -9,6 +9,7 @@ context window).
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,6 +26,12 @@ from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, Proprio
 from arcbench.models.predictor_dinowm import DinoWMConfig, DinoWMPredictor
 from arcbench.models.rollout import unroll
 from arcbench.models.vjepa import VJepaConfig, VJepaEncoder, load_released
+
+# Model families with a loader of their own, by the `family` of their checkpoint's `arch`:
+# imported by name, so that their modules are part of the code fingerprint of the jobs of their
+# models only (the workflow adds them, common.smk `MODEL_MODULES`), and an edit to one reruns
+# its own chain, not every score and episode job of the stand-ins.
+FAMILY_LOADERS = {"lewm": "arcbench.models.lewm"}
 
 
 @dataclass
@@ -101,13 +108,22 @@ def load_world_model(
     predictor_path: str | Path,
     settings: dict[str, Any],
     device: str = "cpu",
-) -> WorldModel:
+) -> Any:
     """Build a world model from an encoder file (DINOv2 layout) and a predictor checkpoint.
 
     A local checkpoint carries its own `arch` and `stats`; for an official one they come from
-    `settings` (config: the released dims and DATA_STATS).
+    `settings` (config: the released dims and DATA_STATS). A checkpoint whose `arch` names the
+    family of `FAMILY_LOADERS` (`lewm`: the end-to-end JEPA) is built by that module's `load`;
+    every model returned satisfies `arcbench.models.plugins.PlanningWorldModel`.
     """
-    parts = released_parts(predictor_path)
+    ckpt = load_file(predictor_path)
+    family = (ckpt.get("arch") or {}).get("family") if isinstance(ckpt, dict) else None
+    if family in FAMILY_LOADERS:
+        module = importlib.import_module(FAMILY_LOADERS[family])
+        return module.load(
+            encoder_path, predictor_path, ckpt, float(settings.get("alpha", 0.1)), device
+        )
+    parts = released_parts(predictor_path, ckpt)
     arch = parts.get("arch") or settings.get("arch")
     stats = parts.get("stats") or settings.get("data_stats")
     if arch is None:

@@ -75,24 +75,34 @@ def _kept_outcome(kept: dict[str, np.ndarray]) -> dict[str, bool | float | int]:
     return {name: kept[name].item() for name in OUTCOME}  # the Python scalars planned ones are
 
 
+def development_variants(spec: StudySpec) -> list[Variant]:
+    """The development episodes' re-plannings (model selection): k=1 at the masking budget,
+    with the model's objective and with the oracle, whose success is the ceiling."""
+    return [
+        Variant(o, "masking", spec.planner, 1) for o in (spec.objective, tables.ORACLE_OBJECTIVE)
+    ]
+
+
 def run_diagnosis(
     model: WorldModel,
     env: Env,
     spec: StudySpec,
-    official: CEMConfig,
+    planned: list[Variant],
     episodes: int,
     root_seed: int,
     name: str,
     progress: Callable[[int], object] | None = None,
     resume: Resume | None = None,
 ) -> bytes:
-    """The diagnosis table of one env x model: a row per (variant, episode). With `resume`,
+    """The diagnosis table of one env x model: a row per (variant of `planned`, episode) on the
+    first seed's episodes (`variants` for the diagnosis, `development_variants` for the
+    development episodes). With `resume`,
     each episode's outcome is kept as it ends and read back on a rerun (at paper scale the job
     runs for about an hour)."""
     seed = spec.seeds[0]
     anchors = [episode_anchor(env, root_seed, seed, i, spec.steps) for i in range(episodes)]
     rows: dict[str, list] = {c: [] for c in tables.SCHEMAS["diagnosis"].names}
-    for v, variant in enumerate(variants(spec, official)):
+    for v, variant in enumerate(planned):
         for i, anchor in enumerate(anchors):
             outcome = kept_or_run(
                 resume, f"variant{v}_episode{i}", _outcome_arrays, _kept_outcome, _outcome,

@@ -31,6 +31,9 @@ class DatasetSpec:
     trajectories: int
     length: int  # env steps per trajectory (a multiple of frameskip)
     image_size: int
+    # the random stream's name: each model family's dataset is drawn from its own stream, so
+    # that one's trajectories are never another's (`lewm_dataset` for the end-to-end JEPA)
+    stream: str = "dataset"
 
 
 def generate(
@@ -44,7 +47,7 @@ def generate(
     states, actions, images, proprio = [], [], [], []
     for lo in range(0, spec.trajectories, 32):
         n = min(32, spec.trajectories - lo)
-        rng = runtime.rng(root_seed, spec.env, "dataset", lo)
+        rng = runtime.rng(root_seed, spec.env, spec.stream, lo)
         starts, acts = env_module(spec.env).collect(env, rng, n, spec.length)
         traj = env.rollout(starts, acts)
         frames = traj[:, :: env.frameskip]

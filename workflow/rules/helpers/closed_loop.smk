@@ -21,14 +21,15 @@ def pool_seeds(wildcards):
 
 
 def masking_entries(wildcards):
-    """Every closed-loop env's episodes (and first-plan probe) under the configured model."""
+    """Every closed-loop env's episodes (and first-plan probe) under each closed-loop model."""
     return [
         {
             "env": env,
-            "model": MODEL,
-            "episodes": path("episodes", env=env, model=MODEL),
-            "probe": path("mirage_probe", env=env, model=MODEL),
+            "model": model,
+            "episodes": path("episodes", env=env, model=model),
+            "probe": path("mirage_probe", env=env, model=model),
         }
+        for model in CLOSED_LOOP_MODELS
         for env in config["closed_loop"]["envs"]
     ]
 
@@ -89,12 +90,13 @@ def diagnosis_settings(wildcards):
 
 
 def diagnosis_entries(wildcards):
-    """Every diagnosed env's re-planned episodes under the configured model."""
+    """Every diagnosed env's re-planned episodes under each closed-loop model."""
     return [
         {
             "env": env,
-            "model": MODEL,
-            "diagnosis": path("diagnosis", env=env, model=MODEL),
+            "model": model,
+            "diagnosis": path("diagnosis", env=env, model=model),
         }
+        for model in CLOSED_LOOP_MODELS
         for env in config["closed_loop"]["diagnosis_envs"]
     ]

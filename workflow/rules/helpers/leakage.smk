@@ -26,6 +26,7 @@ def leakage_inputs(wildcards):
     if not hasattr(wildcards, "model"):
         return (
             score_outputs()
+            + (score_outputs(["lewm"]) if LEWM else [])
             + variant_outputs()
             + plugin_outputs()
             + planned_episodes(plugin_masking_entries(wildcards))
@@ -45,8 +46,8 @@ def leakage_inputs(wildcards):
     if wildcards.model == "gap":  # the probe's train data and every planner's episodes
         return gap_outputs(wildcards.env)
     if wildcards.model == "masking":  # the planner's episodes, and its diagnostic probe
-        where = {"env": wildcards.env, "model": MODEL}
-        return planned_episodes([where]) + [path("mirage_probe", **where)]
+        where = [{"env": wildcards.env, "model": m} for m in CLOSED_LOOP_MODELS]
+        return planned_episodes(where) + [path("mirage_probe", **w) for w in where]
     if (
         wildcards.model == "cadence"
     ):  # the planner's episodes with each swapped backbone

@@ -93,6 +93,12 @@ def model_files(wildcards):
             "encoder": path("checkpoint", name=backbone),
             "predictor": path("swap_predictor", env=wildcards.env, backbone=backbone),
         }
+    if wildcards.model == "lewm":  # the end-to-end JEPA: its own two files
+        where = {"env": wildcards.env}
+        return {
+            "encoder": path("lewm_encoder", **where),
+            "predictor": path("lewm_predictor", **where),
+        }
     if wildcards.model.startswith("local"):
         variant, epochs = local_model(wildcards.model)
         where = {"env": wildcards.env, "variant": variant}

@@ -3,9 +3,8 @@
 
 def score_settings(wildcards):
     """How a pool is scored; for official models also the released dims and DATA_STATS."""
-    local, backbone = wildcards.model.startswith("local"), swap_backbone(
-        wildcards.model
-    )
+    local = wildcards.model.startswith("local") or wildcards.model == "lewm"
+    backbone = swap_backbone(wildcards.model)
     source = "trained locally in this DAG" if local else "official release"
     if backbone:
         source = f"released {backbone} encoder, predictor trained in this DAG"

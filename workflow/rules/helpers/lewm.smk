@@ -1,0 +1,74 @@
+# Input helpers and params of the end-to-end JEPA's rules (lewm.smk).
+
+
+def lewm_counts():
+    return config["scales"][SCALE]["lewm"]
+
+
+def lewm_dataset_spec(wildcards):
+    """Size of one env's lewm dataset, drawn from a random stream of its own."""
+    entry = lewm_counts()["datasets"][wildcards.env]
+    return {
+        "env": wildcards.env,
+        "image_size": config["envs"]["image_size"],
+        "stream": "lewm_dataset",
+        **entry,
+    }
+
+
+def lewm_settings(wildcards):
+    """Recipe and budget of one env's end-to-end JEPA (arcbench.models.lewm_training)."""
+    lewm = config["lewm"]
+    return {
+        "arch": lewm["arch"],
+        "steps": lewm_counts()["steps"][wildcards.env],
+        "batch": lewm["batch"],
+        "lr": lewm["lr"],
+        "rollout_steps": lewm["rollout_steps"],
+        "sigreg_weight": lewm["sigreg"]["weight"],
+        "projections": lewm["sigreg"]["projections"],
+        "knots": lewm["sigreg"]["knots"],
+        "val_fraction": lewm["val_fraction"],
+        "seed": config["seed"],
+        "device": config["device"],
+    }
+
+
+def development_spec(wildcards):
+    """The env's development episodes: the masking study's env, steps, objective and CEM
+    budget on the development seed, `dev_episodes` of them."""
+    return {
+        **STUDIES[wildcards.env],
+        "seeds": [config["lewm"]["dev_seed"]],
+        "episodes": lewm_counts()["dev_episodes"],
+    }
+
+
+def closed_loop_seeds(wildcards):
+    """The episode seeds of every closed-loop study (the development seed must differ)."""
+    counts = config["scales"][SCALE]
+    return {
+        "closed_loop": counts["closed_loop"]["seeds"],
+        "cadence": counts["cadence"]["seeds"],
+    }
+
+
+def lewm_envs():
+    """The envs the end-to-end JEPA is trained on: every scored and closed-loop env."""
+    return sorted({*config["scoring"]["envs"], *config["closed_loop"]["envs"]})
+
+
+def development_entries(wildcards):
+    return [
+        {
+            "env": env,
+            "model": "lewm",
+            "diagnosis": path("lewm_dev", env=env, model="lewm"),
+        }
+        for env in config["closed_loop"]["envs"]
+    ]
+
+
+def lewm_audits_entries(wildcards):
+    """Every scored env's test pool under the end-to-end JEPA with the official L2."""
+    return pool_entries(config["scoring"]["envs"], ["lewm"])

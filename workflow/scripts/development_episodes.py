@@ -1,0 +1,33 @@
+"""The development episodes of one env x model: k=1 at the masking budget with the model's
+objective and with the simulator oracle (the ceiling), on episode seeds of their own. Model
+selection for the end-to-end JEPA reads these and nothing the paper's tables report."""
+
+from tqdm import tqdm
+
+from arcbench.envs.registry import make_env
+from arcbench.infra.job import job
+from arcbench.models.world_model import load_world_model
+from arcbench.planning.diagnosis import development_variants, run_diagnosis
+from arcbench.planning.study import StudySpec, check_disjoint
+from arcbench.runtime import configure_torch
+
+with job(snakemake) as j:
+    p = snakemake.params
+    configure_torch(j.threads, p.settings["device"])
+    spec = StudySpec.from_params(p.study)
+    check_disjoint(spec.env, spec.seeds, {**p.pool_seeds, **p.other_seeds})
+    model = load_world_model(
+        snakemake.input.encoder,
+        snakemake.input.predictor,
+        p.settings["official"],
+        p.settings["device"],
+    )
+    env = make_env(spec.env, p.env_settings)
+    planned = development_variants(spec)
+    with tqdm(total=spec.episodes * len(planned), desc=f"{spec.env} development") as bar:
+        name, kept = snakemake.wildcards.model, j.resume()
+        table = run_diagnosis(
+            model, env, spec, planned, spec.episodes, p.seed, name, bar.update, kept
+        )
+    env.close()
+    j.write_bytes(snakemake.output[0], table)
