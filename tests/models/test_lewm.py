@@ -65,7 +65,7 @@ def test_final_latents_unroll_one_chunk_per_model_action(tmp_path: Path) -> None
 
 
 def test_a_wrong_shape_names_the_file_and_key(tmp_path: Path) -> None:
-    enc, pred = write_model(tmp_path)
+    _, pred = write_model(tmp_path)
     other = tmp_path / "other"
     other.mkdir()
     wider, _ = write_model(other, LeWMConfig(**{**CONFIG.as_dict(), "channels": (4, 9)}))

@@ -3,9 +3,11 @@ by SIGReg alone (the same loop without it collapses)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+import pytest
 import torch
 
 from arcbench.infra.resume import Resume
@@ -57,24 +59,24 @@ def test_same_seed_same_bytes_and_report() -> None:
     assert save_bytes(other[0]) != save_bytes(first[0])
 
 
+def stop_after(units: int) -> Callable[[int], None]:
+    """A progress callback that raises KeyboardInterrupt (a kill, seen from inside) once
+    `units` steps have finished."""
+    finished: list[int] = []
+
+    def progress(n: int) -> None:
+        finished.append(n)
+        if len(finished) == units:
+            raise KeyboardInterrupt
+
+    return progress
+
+
 def test_a_stopped_run_resumes_to_the_same_weights(tmp_path: Path) -> None:
     whole = train_lewm(_data(), STATS, _settings())
     resume = Resume(tmp_path / "resume")
-
-    class Stop(Exception):
-        pass
-
-    seen = {"n": 0}
-
-    def stop_after(_: int) -> None:
-        seen["n"] += 1
-        if seen["n"] == 13:
-            raise Stop
-
-    try:
-        train_lewm(_data(), STATS, _settings(), stop_after, resume)
-    except Stop:
-        pass
+    with pytest.raises(KeyboardInterrupt):  # stopped after 13 of 20 steps (kept every 2)
+        train_lewm(_data(), STATS, _settings(), stop_after(13), resume)
     assert resume.kept() == 1
     again = train_lewm(_data(), STATS, _settings(), None, resume)
     assert save_bytes(again[0]) == save_bytes(whole[0])
