@@ -81,7 +81,7 @@ local_models:
 # on training loss, held-out prediction error and k=1 success on the development episodes
 # (`dev`, seeds disjoint from every pool and closed-loop seed), never on a reported table.
 lewm:
-  arch: {channels: [32, 64, 128, 128], hidden: 256, latent: 32, pred_hidden: 256, pred_depth: 3}
+  arch: {channels: [16, 32, 64, 64], hidden: 256, latent: 32, pred_hidden: 256, pred_depth: 3}
   batch: 64
   lr: 0.001
   rollout_steps: 3 # the predictor unrolled on its own outputs for this many chunks in training

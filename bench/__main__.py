@@ -28,6 +28,7 @@ GOALS = {
     "scoring (batched)": 0.9,
     "scoring (batched) vs compute bound": 0.5,
     "planner (CEM) unrolls": 0.9,
+    "lewm plan vs stand-in plan": 10.0,
 }
 
 

@@ -64,3 +64,19 @@ def test_bad_paper_file_and_unknown_table_are_errors(tmp_path: Path) -> None:
     )
     with pytest.raises(ArcbenchError, match="table 'nope' has no table of ours"):
         compare(read_paper(str(path)), {})
+
+
+def test_a_table_with_several_models_gives_each_its_row(tmp_path: Path) -> None:
+    """Table 6 holds the stand-in's and the end-to-end JEPA's rows: each is compared with the
+    paper's cell, in the table's order."""
+    path = tmp_path / "paper.csv"
+    path.write_text(
+        "table,paper_source,env,row,metric,paper_value,paper_model\n"
+        "masking,Table 6,pointmaze,,k1_success,129,JEPA-WM\n"
+    )
+    ours = pd.DataFrame(
+        {"env": ["pointmaze", "pusht", "pointmaze"], "model": ["local", "local", "lewm"],
+         "k1_success": [3, 1, 17]}
+    )  # fmt: skip
+    out = compare(read_paper(str(path)), {"masking": ours})
+    assert out[["ours", "our_model"]].values.tolist() == [[3, "local"], [17, "lewm"]]

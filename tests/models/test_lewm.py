@@ -14,7 +14,10 @@ from arcbench.models.lewm import Encoder, LeWMConfig, Predictor, Projector, chec
 from arcbench.models.plugins import PlanningWorldModel
 from arcbench.models.world_model import load_world_model
 
-CONFIG = LeWMConfig(image_size=16, action_dim=10, proprio_dim=4, channels=(4, 8), hidden=16)
+CONFIG = LeWMConfig(
+    image_size=16, action_dim=10, proprio_dim=4, channels=(4, 8), hidden=16, latent=8,
+    pred_hidden=16, pred_depth=2,
+)  # fmt: skip
 STATS = {
     "action_mean": [0.0] * 10,
     "action_std": [2.0] * 10,
@@ -45,7 +48,7 @@ def test_checkpoint_round_trip_is_a_planning_world_model(tmp_path: Path) -> None
         assert torch.equal(value, saved["encoder"][key]), key
     images = np.random.default_rng(0).integers(0, 255, (3, 16, 16, 3), dtype=np.uint8)
     z = model.encode(images)
-    assert z.shape == (3, 1, CONFIG.latent)
+    assert z.shape == (3, 1, 8)
     p = model.proprio_features(np.array([[1.0, 1.5, 0.5, 1.0]]))
     assert torch.allclose(p, torch.tensor([[[0.0, 1.0, -1.0, 0.0]]]))
 

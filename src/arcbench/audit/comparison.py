@@ -40,8 +40,10 @@ def _ours(table: pd.DataFrame, env: str, row: str) -> pd.DataFrame:
 
 
 def compare(paper: pd.DataFrame, ours: dict[str, pd.DataFrame]) -> pd.DataFrame:
-    """One row per paper cell: the paper's value and model, ours and our model (empty where our
-    run has no such cell, e.g. an env not built at this scale)."""
+    """One row per paper cell and model of ours that has the cell (a table with rows of several
+    models, such as Table 6 with the stand-in and the end-to-end JEPA, gives each its row, in
+    the table's order): the paper's value and model, ours and our model (empty where our run has
+    no such cell, e.g. an env not built at this scale)."""
     rows = []
     for cell in paper.itertuples(index=False):
         table = ours.get(cell.table)
@@ -50,18 +52,21 @@ def compare(paper: pd.DataFrame, ours: dict[str, pd.DataFrame]) -> pd.DataFrame:
                 f"paper cell of table '{cell.table}' has no table of ours; have {sorted(ours)}"
             )
         match = _ours(table, cell.env, cell.row)
-        value = match.iloc[0][cell.metric] if len(match) and cell.metric in match.columns else None
-        rows.append(
-            {
-                "table": cell.table,
-                "paper_source": cell.paper_source,
-                "env": cell.env,
-                "row": cell.row,
-                "metric": cell.metric,
-                "paper": cell.paper_value,
-                "ours": "" if value is None or pd.isna(value) else value,
-                "paper_model": cell.paper_model,
-                "our_model": match.iloc[0]["model"] if len(match) and "model" in match else "",
-            }
-        )
+        by_model = "model" in match and len(match)
+        for model in match["model"].drop_duplicates() if by_model else [""]:
+            mine = match[match["model"] == model] if by_model else match
+            value = mine.iloc[0][cell.metric] if len(mine) and cell.metric in mine.columns else None
+            rows.append(
+                {
+                    "table": cell.table,
+                    "paper_source": cell.paper_source,
+                    "env": cell.env,
+                    "row": cell.row,
+                    "metric": cell.metric,
+                    "paper": cell.paper_value,
+                    "ours": "" if value is None or pd.isna(value) else value,
+                    "paper_model": cell.paper_model,
+                    "our_model": model,
+                }
+            )
     return pd.DataFrame(rows)

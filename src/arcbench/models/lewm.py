@@ -47,11 +47,11 @@ class LeWMConfig:
     image_size: int
     action_dim: int  # frameskip x the env's action dims (one model action is a chunk)
     proprio_dim: int
-    channels: tuple[int, ...] = (32, 64, 128, 128)  # stride-2 4x4 convs: 64 px -> 4 px
-    hidden: int = 256  # the encoder's global feature (LeWM's CLS token)
-    latent: int = 32  # the projector's output: what SIGReg shapes and the planner compares
-    pred_hidden: int = 256
-    pred_depth: int = 3  # linear layers of the predictor MLP
+    channels: tuple[int, ...]  # stride-2 4x4 convolutions (64 px -> 4 px with four)
+    hidden: int  # the encoder's global feature (LeWM's CLS token)
+    latent: int  # the projector's output: what SIGReg shapes and the planner compares
+    pred_hidden: int
+    pred_depth: int  # linear layers of the predictor MLP
     family: str = field(default=FAMILY)
 
     @classmethod
