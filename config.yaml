@@ -242,7 +242,7 @@ scales:
       umaze_straddle: {test: {seeds: [0], anchors: 8}}
       fourrooms_straddle: {test: {seeds: [0, 1], anchors: 4}}
     lewm: # the end-to-end JEPA's dataset and optimiser steps per env, and its development episodes
-      dev_episodes: 1
+      dev_episodes: {pointmaze: 1, wall: 1, pusht: 1, metaworld: 1}
       steps: {pointmaze: 4, wall: 4, pusht: 4, metaworld: 4}
       datasets:
         pointmaze: {trajectories: 8, length: 30}
@@ -274,14 +274,16 @@ scales:
       fourrooms: {test: {seeds: [0, 1], anchors: 64}}
       umaze_straddle: {test: {seeds: [0], anchors: 128}}
       fourrooms_straddle: {test: {seeds: [0, 1], anchors: 64}}
+    # the end-to-end JEPA: each env's training within 10 CPU-minutes, its dataset included;
+    # development episodes as many as MetaWorld's 100-step oracle episodes allow
     lewm:
-      dev_episodes: 24
-      steps: {pointmaze: 1500, wall: 1500, pusht: 1500, metaworld: 1500}
+      dev_episodes: {pointmaze: 24, wall: 24, pusht: 24, metaworld: 2}
+      steps: {pointmaze: 600, wall: 600, pusht: 600, metaworld: 600}
       datasets:
-        pointmaze: {trajectories: 3000, length: 50}
-        wall: {trajectories: 3000, length: 50}
+        pointmaze: {trajectories: 2000, length: 50}
+        wall: {trajectories: 2000, length: 50}
         pusht: {trajectories: 1000, length: 50}
-        metaworld: {trajectories: 600, length: 50}
+        metaworld: {trajectories: 300, length: 50}
     datasets:
       pointmaze: {trajectories: 400, length: 50}
       wall: {trajectories: 400, length: 50}
@@ -307,14 +309,16 @@ scales:
       fourrooms: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
       umaze_straddle: {test: {seeds: [0], anchors: 256}}
       fourrooms_straddle: {test: {seeds: [0, 1, 2, 3, 4], anchors: 128}}
+    # the end-to-end JEPA: each env's training within 10 CPU-minutes, its dataset included;
+    # development episodes as many as MetaWorld's 100-step oracle episodes allow
     lewm:
-      dev_episodes: 24
-      steps: {pointmaze: 1500, wall: 1500, pusht: 1500, metaworld: 1500}
+      dev_episodes: {pointmaze: 24, wall: 24, pusht: 24, metaworld: 2}
+      steps: {pointmaze: 600, wall: 600, pusht: 600, metaworld: 600}
       datasets:
-        pointmaze: {trajectories: 3000, length: 50}
-        wall: {trajectories: 3000, length: 50}
+        pointmaze: {trajectories: 2000, length: 50}
+        wall: {trajectories: 2000, length: 50}
         pusht: {trajectories: 1000, length: 50}
-        metaworld: {trajectories: 600, length: 50}
+        metaworld: {trajectories: 300, length: 50}
     datasets: # the default's (see training above)
       pointmaze: {trajectories: 400, length: 50}
       wall: {trajectories: 400, length: 50}

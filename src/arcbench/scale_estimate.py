@@ -56,6 +56,11 @@ STUDIES: dict[str, tuple[str, Callable[[Counts, str, str], float]]] = {
 }
 
 
+def _lewm_data(counts: Counts, env: str) -> float:
+    entry = counts["lewm"]["datasets"][env]
+    return float(entry["trajectories"] * entry["length"])
+
+
 def _epochs(counts: Counts, env: str) -> float:
     return float(per_env(counts["training"]["predictor_epochs"], env))
 
@@ -89,6 +94,10 @@ UNITS: dict[str, Units] = {
     "gap_episodes": lambda c, w: float(
         c["gap"]["episodes"][w["planner"]] * len(c["closed_loop"]["seeds"])
     ),
+    # the end-to-end JEPA: its own dataset, its optimiser steps, its development episodes
+    "lewm_dataset": lambda c, w: _lewm_data(c, w["env"]),
+    "train_lewm": lambda c, w: float(c["lewm"]["steps"][w["env"]]),
+    "lewm_development": lambda c, w: float(c["lewm"]["dev_episodes"][w["env"]]),
 }
 
 

@@ -11,16 +11,19 @@ from conftest import Workflow
 
 pytestmark = pytest.mark.smoke
 CLOSED_ENVS = ("pointmaze", "pusht", "wall", "metaworld")
+FAMILIES = ("local", "lewm")  # closed_loop.local_families: the stand-in and the end-to-end JEPA
 
 
 def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
     work = smoke.workdir
     masking = pd.read_csv(work / "results/tables/masking.csv")
-    assert set(masking["env"]) == set(CLOSED_ENVS)
-    ratio = dict(zip(masking["env"], masking["query_ratio"], strict=True))
+    assert list(zip(masking["model"], masking["env"], strict=True)) == [
+        (model, env) for model in FAMILIES for env in CLOSED_ENVS
+    ]  # the stand-in's rows first, as before the end-to-end JEPA's were added
+    ratio = dict(zip(masking["env"], masking["query_ratio"], strict=False))
     # six plans at k=1 for one at k=6 in 30 steps; MetaWorld's 100 steps: 20 plans for 4
     assert ratio == {"pointmaze": 6.0, "pusht": 6.0, "wall": 6.0, "metaworld": 5.0}
-    labels = dict(zip(masking["env"], masking["label"], strict=True))
+    labels = dict(zip(masking["env"], masking["label"], strict=False))
     assert labels["pusht"] == "paper domain" and labels["metaworld"] == "beyond the paper"
     assert (
         (masking["discordant_k1_only"] + masking["discordant_k6_only"]) <= masking["pairs"]
@@ -51,7 +54,8 @@ def test_the_mirage_enrichment_is_built_and_labelled(smoke: Workflow) -> None:
 def test_the_paper_comparison_holds_the_closed_loop_cells(smoke: Workflow) -> None:
     cells = pd.read_csv(smoke.workdir / "results/tables/paper_comparison.csv")
     closed = cells[cells["table"].isin(["masking", "replan_k", "mirage_enrichment"])]
-    assert len(closed) == 18 + 4 + 5
+    assert len(closed) == len(FAMILIES) * (18 + 4 + 5)  # each cell beside each family's value
+    assert list(closed["our_model"].drop_duplicates()) == list(FAMILIES)
     sweep = closed[(closed["table"] == "replan_k") & (closed["row"] == "sweep k=1")]
     assert set(sweep["env"]) == {"pointmaze", "pusht"} and sweep["ours"].notna().all()
 
@@ -73,11 +77,12 @@ def test_the_planning_diagnosis_replans_the_masking_episodes(smoke: Workflow) ->
     assert set(zip(table["budget"], table["k"], strict=True)) == {
         ("masking", 1), ("masking", 6), ("official", 6)
     }  # fmt: skip
-    for env in ("pointmaze", "pusht"):
+    assert set(table["model"]) == set(FAMILIES)
+    for env, model in ((e, m) for e in ("pointmaze", "pusht") for m in FAMILIES):
         base = smoke.workdir / "results/closed_loop"
-        rerun = pd.read_parquet(base / f"diagnosis/{env}/local/episodes.parquet")
+        rerun = pd.read_parquet(base / f"diagnosis/{env}/{model}/episodes.parquet")
         rerun = rerun[(rerun["objective"] == "official_l2") & (rerun["budget"] == "masking")]
-        episodes = pd.read_parquet(base / f"masking/{env}/local/episodes.parquet")
+        episodes = pd.read_parquet(base / f"masking/{env}/{model}/episodes.parquet")
         keys = ["seed", "episode", "k"]
         both = rerun.merge(episodes, on=keys, suffixes=("_rerun", ""))
         assert len(both) == len(rerun) > 0
@@ -90,19 +95,22 @@ def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
         report = json.loads(
             (smoke.workdir / f"results/audits/leakage/masking/{env}.json").read_text()
         )
-        assert report["ok"] and report["checked_jobs"] == 2  # a job per episode seed
+        # a job per episode seed and family
+        assert report["ok"] and report["checked_jobs"] == 2 * len(FAMILIES)
         for job in report["jobs"]:
             assert job["job"].startswith("masking_episodes[") and job["roles_allowed"] == [
                 "checkpoint",
                 "model",
             ]
             assert {e["role"] for e in job["opened"]} == {"model"}
-        probe = f"results/closed_loop/masking/{env}/local/mirage_probe.parquet"
-        assert report["diagnostic_tables"] == [probe]  # reads executed costs by design
+        probes = [f"results/closed_loop/masking/{env}/{m}/mirage_probe.parquet" for m in FAMILIES]
+        assert sorted(report["diagnostic_tables"]) == sorted(probes)  # executed costs, by design
 
 
+@pytest.mark.parametrize("model", FAMILIES)
 @pytest.mark.parametrize("env", CLOSED_ENVS)
-def test_every_stored_episode_replays_exactly(smoke: Workflow, env: str) -> None:
-    proc = smoke.arcbench("replay", "--env", env, "--config", str(smoke.repo / "config.yaml"))
+def test_every_stored_episode_replays_exactly(smoke: Workflow, env: str, model: str) -> None:
+    config = str(smoke.repo / "config.yaml")
+    proc = smoke.arcbench("replay", "--env", env, "--model", model, "--config", config)
     assert proc.returncode == 0, proc.stderr
-    assert f"replayed 4 episode(s) of {env}/local: 0 differ" in proc.stdout
+    assert f"replayed 4 episode(s) of {env}/{model}: 0 differ" in proc.stdout

@@ -143,23 +143,30 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     cadence_seeds = len(config["scales"]["smoke"]["cadence"]["seeds"])
     cadence_envs = 2  # Push-T, MetaWorld: one episodes job per backbone, one audit per env
     gap_envs = len(config["gap"]["envs"])  # one probe-data job, audit per env; one per planner
-    audits = score_jobs + probe_envs + topology + closed_envs + cadence_envs + gap_envs
+    # the closed-loop studies run each local family: the stand-in and the end-to-end JEPA, which
+    # is trained and scored on every scored env (its score audits, its Table 2 columns)
+    families = len(config["closed_loop"]["local_families"])
+    lewm_scores = len(scored)
+    audits = (
+        score_jobs + lewm_scores + probe_envs + topology + closed_envs + cadence_envs + gap_envs
+    )
+    development = {"lewm_development": closed_envs, "lewm_development_table": 1}
 
     def one(*names: str) -> dict[str, int]:
         return {name: 1 for name in names}
 
     # the first-plan probe, and what reads its leakage audit
     first_plan = {
-        "mirage_probe": closed_envs,
+        "mirage_probe": closed_envs * families,
         **one("mirage_enrichment", "masking", "replan_k", "paper_comparison"),
     }
     diagnosis = {  # the planning diagnosis re-plans episodes through the same code
-        "planning_diagnosis": len(config["closed_loop"]["diagnosis_envs"]),
+        "planning_diagnosis": len(config["closed_loop"]["diagnosis_envs"]) * families,
         "planning_diagnosis_table": 1,
     }
     closed_loop = {
-        "masking_episodes": closed_envs * seeds,
-        "masking_merge": closed_envs,
+        "masking_episodes": closed_envs * seeds * families,
+        "masking_merge": closed_envs * families,
         **diagnosis,
         **first_plan,
         **one("masking", "replan_k", "leakage_audit_all", "figure_masking_example"),
@@ -174,7 +181,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     }
 
     gap_planners = {  # the closed-loop gap's planners and what reads them
-        "gap_episodes": gap_envs * len(config["gap"]["planners"]),
+        "gap_episodes": gap_envs * len(config["gap"]["planners"]) * families,
         "leakage_audit": gap_envs,
         **one("closed_loop_gap", "leakage_audit_all", "paper_comparison"),
     }
@@ -192,6 +199,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     model_tables = one(
         "undertraining_table",
         "official_audits",
+        "lewm_audits",
         "maze_mirage",
         "vjepa_encoder_swap",
         "family_decomposition",
@@ -209,7 +217,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         **probe_chain,
         "reproducibility": 1,
         "probe_features": 3 * probe_envs,
-        "score": score_jobs,
+        "score": score_jobs + lewm_scores,
     }
     leakage_chain = {  # every audit and every table that depends on one
         "leakage_audit": audits,
@@ -237,6 +245,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         ),
         "src/arcbench/audit/summaries.py": one(
             "undertraining_table",
+            "lewm_audits",
             "family_decomposition",
             "maze_mirage",
             "official_audits",
@@ -265,6 +274,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **closed_loop,
             **cadence,
             **gap,  # the probe's data job reuses the planner's action conversion
+            **development,
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
             **one("topology_stress", "figure_examples"),
             "leakage_audit": audits,
@@ -288,37 +298,49 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         },
         "src/arcbench/models/train.py": {
             **models,
+            "train_lewm": lewm_scores,  # it shares the stand-ins' seeded initialisation
             **after_scores,
             **closed_loop,
             **cadence,
             **gap_planners,
-            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs + gap_envs,
+            **development,
+            "leakage_audit": audits - topology,  # every audit but the topology diagnostics
             "figure_examples": 1,
         },
         "src/arcbench/envs/wall.py": {
             "candidate_pool": n_pools["wall"],
             "candidate_costs": n_pools["wall"],
             "probe_features": n_pools["wall"],
-            "leakage_audit": 3,  # local/wall, probe/wall, masking/wall
-            **one("dataset", "train_encoder", "train_predictor", "score", "reproducibility"),
-            "masking_episodes": seeds,
-            **one("masking_merge", "mirage_probe", "masking", "replan_k", "mirage_enrichment"),
+            "leakage_audit": 4,  # local/wall, lewm/wall, probe/wall, masking/wall
+            **one("dataset", "train_encoder", "train_predictor", "reproducibility"),
+            **one("lewm_dataset", "train_lewm", "lewm_development", "lewm_development_table"),
+            "score": families,
+            "masking_episodes": seeds * families,
+            "masking_merge": families,
+            "mirage_probe": families,
+            **one("masking", "replan_k", "mirage_enrichment", "lewm_audits"),
             **one("probe_select", "probe_evaluate", "leakage_audit_all", "maze_mirage"),
             **one("probe_reruns", "cem_budget", "repair_table", "selection_audit"),
             **one("paper_comparison"),
         },
         "src/arcbench/formats/arrays.py": {  # the datasets', probe features' and episodes' npz
             "dataset": 4,
+            "lewm_dataset": 4,
             **models,
+            "train_lewm": lewm_scores,
             **after_scores,
             **closed_loop,
             **cadence,
             **gap,
-            "leakage_audit": score_jobs + probe_envs + closed_envs + cadence_envs + gap_envs,
+            **development,
+            "leakage_audit": audits - topology,  # every audit but the topology diagnostics
             "figure_examples": 1,
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via the job
             "dataset": 4,
+            "lewm_dataset": 4,
+            "train_lewm": lewm_scores,
+            **development,
             "candidate_pool": total,
             "candidate_costs": total,
             "diagnostic_score": topology,
@@ -334,6 +356,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **closed_loop,
             **cadence,
             **gap,
+            **development,
             "leakage_audit": closed_envs + cadence_envs + gap_envs,
         },
         "src/arcbench/planning/gap.py": gap_planners,
@@ -350,6 +373,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "mirage_enrichment",
             "paper_comparison",
             "planning_diagnosis_table",
+            "lewm_development_table",
         ),
     }
     for module, expected in cases.items():

@@ -99,7 +99,7 @@ properties:
             additionalProperties: false
             required: [steps, datasets, dev_episodes]
             properties:
-              dev_episodes: {description: development episodes (k=1 at the masking budget, model and oracle), type: integer, minimum: 1}
+              dev_episodes: {description: development episodes per env (k=1 at the masking budget, model and oracle), type: object, additionalProperties: {type: integer, minimum: 1}}
               steps: {type: object, additionalProperties: {type: integer, minimum: 1}}
               datasets:
                 type: object

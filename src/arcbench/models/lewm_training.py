@@ -93,6 +93,26 @@ def window_loss(
     )
 
 
+def _batch_loss(
+    modules: tuple[Encoder, Projector, Predictor],
+    tensors: tuple[torch.Tensor, ...],
+    windows: np.ndarray,
+    settings: LeWMSettings,
+    gen: torch.Generator,
+) -> torch.Tensor:
+    """One step's loss: `batch` windows drawn from `gen`, their frames encoded, the unroll's
+    prediction loss plus the weighted SIGReg of every latent of the batch."""
+    encoder, projector, predictor = modules
+    images, proprio, actions = tensors
+    span, device = settings.rollout_steps, settings.device
+    pick = torch.randint(len(windows), (settings.batch,), generator=gen).numpy()
+    traj, start = windows[pick, :1], windows[pick, 1:2] + np.arange(span + 1)[None]
+    z = _embed(encoder, projector, images[traj, start].to(device))
+    p, a = proprio[traj, start].to(device), actions[traj, start[:, :span]].to(device)
+    reg = sigreg(z.flatten(0, 1), settings.projections, gen, settings.knots)
+    return window_loss(predictor, z, p, a) + settings.sigreg_weight * reg
+
+
 def _lr(base: float, step: int, total: int) -> float:
     warm = max(1, total // 10)
     return base * min(1.0, (step + 1) / warm) * 0.5 * (1 + math.cos(math.pi * step / total))
@@ -145,8 +165,8 @@ def train_lewm(
     resume: Resume | None = None,
 ) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
     """Train on a dataset (`arcbench.pools.datasets` layout) with its normalisation `stats`:
-    the encoder file's parts, the predictor file's parts, and a training report (the loss
-    curve at `KEEPS` points and the held-out prediction errors)."""
+    the encoder file's parts, the predictor file's parts, and a training report (the held-out
+    prediction errors and the train/validation split)."""
     actions, proprio = training_arrays(data, stats)
     images = data["images"]
     config = LeWMConfig(
@@ -158,11 +178,10 @@ def train_lewm(
     gen = torch.Generator().manual_seed(settings.seed)
     encoder, projector, predictor = Encoder(config), Projector(config), Predictor(config)
     modules = (encoder, projector, predictor)
-    params = []
     for module in modules:
         init_weights(module, gen)
         module.to(settings.device).train()
-        params += list(module.parameters())
+    params = [param for module in modules for param in module.parameters()]
     opt = torch.optim.AdamW(params, lr=settings.lr, weight_decay=0.01)
     train_n = _split(len(images), settings.val_fraction)
     span = settings.rollout_steps
@@ -175,16 +194,9 @@ def train_lewm(
     first = state.restore() * every
     if progress is not None and first:
         progress(first)
-    img_all, p_all, a_all = (torch.from_numpy(x) for x in (images, proprio, actions))
+    tensors = tuple(torch.from_numpy(x) for x in (images, proprio, actions))
     for step in range(first, settings.steps):
-        pick = torch.randint(len(windows), (settings.batch,), generator=gen).numpy()
-        traj, start = windows[pick, :1], windows[pick, 1:2] + np.arange(span + 1)[None]
-        z = _embed(encoder, projector, img_all[traj, start].to(settings.device))
-        p = p_all[traj, start].to(settings.device)
-        a = a_all[traj, start[:, :span]].to(settings.device)
-        pred = window_loss(predictor, z, p, a)
-        reg = sigreg(z.flatten(0, 1), settings.projections, gen, settings.knots)
-        loss = pred + settings.sigreg_weight * reg
+        loss = _batch_loss(modules, tensors, windows, settings, gen)
         for group in opt.param_groups:
             group["lr"] = _lr(settings.lr, step, settings.steps)
         opt.zero_grad(set_to_none=True)
@@ -194,14 +206,8 @@ def train_lewm(
             state.keep((step + 1) // every)
         if progress is not None:
             progress(1)
-    report = prediction_errors(
-        modules,
-        images[train_n:],
-        proprio[train_n:],
-        actions[train_n:],
-        settings.rollout_steps,
-        settings.device,
-    )
+    held_out = (images[train_n:], proprio[train_n:], actions[train_n:])
+    report = prediction_errors(modules, *held_out, span, settings.device)
     report.update({"train_trajectories": train_n, "val_trajectories": len(images) - train_n})
     for module in modules:
         module.cpu().eval()

@@ -136,10 +136,31 @@ def load_world_model(
             "the released DATA_STATS must be configured for official models"
         )
     encoder = load_encoder(encoder_path, arch["encoder"])
-    dims = {k: v for k, v in arch["predictor"].items() if k != "family"}
+    predictor, pred_cfg = load_predictor(predictor_path, parts, arch["predictor"])
+    proprio = ProprioEncoder(pred_cfg.proprio_dim, pred_cfg.proprio_emb_dim)
+    load_into(proprio, parts["proprio_encoder"], f"{predictor_path} ['proprio_encoder']")
+    return WorldModel(
+        encoder=encoder,
+        predictor=predictor,
+        proprio_encoder=proprio,
+        stats=stats,
+        image_size=int(arch["image_size"]),
+        frameskip=int(stats.get("frameskip", 5)),
+        alpha=float(settings.get("alpha", 0.1)),
+        ctxt_window=int(settings.get("ctxt_window", 2)),
+        device=device,
+    )
+
+
+def load_predictor(
+    predictor_path: str | Path, parts: dict[str, Any], arch: dict[str, Any]
+) -> tuple[nn.Module, AdaLNConfig | DinoWMConfig]:
+    """The predictor of a checkpoint's parts, by `arch.family`: DINO-WM's ViT (with its
+    top-level `action_encoder`) or JEPA-WM's AdaLN (the default); and its config."""
+    dims = {k: v for k, v in arch.items() if k != "family"}
     predictor: nn.Module
-    if arch["predictor"].get("family", "adaln") == "dino_wm":
-        pred_cfg = DinoWMConfig(**{**dims, "grid": tuple(dims["grid"])})
+    if arch.get("family", "adaln") == "dino_wm":
+        pred_cfg: AdaLNConfig | DinoWMConfig = DinoWMConfig(**{**dims, "grid": tuple(dims["grid"])})
         predictor = DinoWMPredictor(pred_cfg)
         load_into(predictor.predictor, parts["predictor"], f"{predictor_path} ['predictor']")
         if "action_encoder" not in parts:
@@ -155,16 +176,4 @@ def load_world_model(
         pred_cfg = AdaLNConfig.from_dict(dims)
         predictor = AdaLNPredictor(pred_cfg)
         load_into(predictor, parts["predictor"], f"{predictor_path} ['predictor']")
-    proprio = ProprioEncoder(pred_cfg.proprio_dim, pred_cfg.proprio_emb_dim)
-    load_into(proprio, parts["proprio_encoder"], f"{predictor_path} ['proprio_encoder']")
-    return WorldModel(
-        encoder=encoder,
-        predictor=predictor,
-        proprio_encoder=proprio,
-        stats=stats,
-        image_size=int(arch["image_size"]),
-        frameskip=int(stats.get("frameskip", 5)),
-        alpha=float(settings.get("alpha", 0.1)),
-        ctxt_window=int(settings.get("ctxt_window", 2)),
-        device=device,
-    )
+    return predictor, pred_cfg

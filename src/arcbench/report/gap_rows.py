@@ -13,14 +13,15 @@ Entry = dict[str, Any]
 
 
 def closed_loop_gap(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
-    """Per env x model, a row per planner against raw CEM on the same episodes."""
+    """Per env x model (in the entries' order: the stand-in's rows before another family's), a
+    row per planner against raw CEM on the same episodes."""
     groups: dict[tuple[str, str], dict[str, Any]] = {}
     for e in entries:
         frame = tables.read("gap_episodes", e["episodes"]).to_pandas()
         groups.setdefault((e["env"], e["model"]), {})[e["planner"]] = frame
     return [
         {"env": env, "model": model, **row}
-        for (env, model), frames in sorted(groups.items())
+        for (env, model), frames in groups.items()
         for row in gap_rows(frames, settings["level"])
     ]
 

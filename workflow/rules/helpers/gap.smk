@@ -15,14 +15,15 @@ def gap_spec(wildcards):
 
 
 def gap_entries(wildcards):
-    """Every gap env x planner's episodes under the configured model."""
+    """Every gap env x planner's episodes under each closed-loop model."""
     return [
         {
             "env": env,
             "planner": planner,
-            "model": MODEL,
-            "episodes": path("gap_episodes", env=env, model=MODEL, planner=planner),
+            "model": model,
+            "episodes": path("gap_episodes", env=env, model=model, planner=planner),
         }
+        for model in CLOSED_LOOP_MODELS
         for env, planner in GAP
     ]
 

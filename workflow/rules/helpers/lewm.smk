@@ -40,7 +40,7 @@ def development_spec(wildcards):
     return {
         **STUDIES[wildcards.env],
         "seeds": [config["lewm"]["dev_seed"]],
-        "episodes": lewm_counts()["dev_episodes"],
+        "episodes": lewm_counts()["dev_episodes"][wildcards.env],
     }
 
 
