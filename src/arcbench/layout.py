@@ -34,8 +34,8 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     # its training report; its development episodes (model selection, never a reported table)
     "lewm_dataset": ("dataset", "results/datasets/{env}/lewm/data.npz"),
     "lewm_dataset_stats": ("dataset", "results/datasets/{env}/lewm/stats.json"),
-    "lewm_encoder": ("model", "results/models/{env}/lewm/encoder.pth"),
-    "lewm_predictor": ("model", "results/models/{env}/lewm/predictor.pth"),
+    "lewm_encoder": ("model", "results/models/{env}/lewm/lewm_encoder.pth"),
+    "lewm_predictor": ("model", "results/models/{env}/lewm/lewm_predictor.pth"),
     "lewm_training": ("model", "results/models/{env}/lewm/training.json"),
     "lewm_dev": ("episodes", "results/closed_loop/development/{env}/{model}/episodes.parquet"),
     # the official encoder swap's predictor on a released frozen backbone
