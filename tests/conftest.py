@@ -111,6 +111,18 @@ def input_sources(tree: dict) -> set[str]:
     }
 
 
+def reruns_after_edit(smoke: Workflow, module: str) -> dict[str, int]:
+    """Rule -> job count a dry run of the smoke targets schedules once `module` (a path in the
+    smoke build's repository copy) is edited; the module is restored afterwards."""
+    path = smoke.repo / module
+    original = path.read_text()
+    try:
+        path.write_text(original + "\n# an edit\n")
+        return scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout)
+    finally:
+        path.write_text(original)
+
+
 def scheduled_jobs(dry_run_stdout: str) -> dict[str, int]:
     """Rule -> job count from the 'Job stats' table of a dry run (empty when nothing to do)."""
     counts: dict[str, int] = {}

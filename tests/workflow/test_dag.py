@@ -10,7 +10,14 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import REPO, Workflow, copy_repo, make_checkpoint_source, scheduled_jobs
+from conftest import (
+    REPO,
+    Workflow,
+    copy_repo,
+    make_checkpoint_source,
+    reruns_after_edit,
+    scheduled_jobs,
+)
 
 from arcbench.infra.config import load_yaml
 from arcbench.infra.store import sha256_file
@@ -379,13 +386,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     for module, expected in cases.items():
         redrawn = sum(table_of(name) in expected for name in FIGURES)  # reruns with its table
         expected = {**expected, "figure": redrawn} if redrawn else expected
-        path = smoke.repo / module
-        original = path.read_text()
-        try:
-            path.write_text(original + "\n# an edit\n")
-            assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == expected, module
-        finally:
-            path.write_text(original)
+        assert reruns_after_edit(smoke, module) == expected, module
     assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
 
 

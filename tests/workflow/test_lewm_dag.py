@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import SMOKE_TARGETS, Workflow, scheduled_jobs
+from conftest import SMOKE_TARGETS, Workflow, reruns_after_edit, scheduled_jobs
 
 from arcbench.infra.config import load_yaml
 
@@ -95,10 +95,4 @@ def test_an_edit_to_the_family_reruns_its_chain_and_no_stand_in_job(smoke: Workf
         "src/arcbench/models/sigreg.py": {"train_lewm": len(SCORED), **chain},
     }
     for module, expected in cases.items():
-        path = smoke.repo / module
-        original = path.read_text()
-        try:
-            path.write_text(original + "\n# an edit\n")
-            assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == expected, module
-        finally:
-            path.write_text(original)
+        assert reruns_after_edit(smoke, module) == expected, module

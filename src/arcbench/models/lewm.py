@@ -182,8 +182,7 @@ class LeWorldModel:
 
     def model_actions(self, actions: np.ndarray) -> torch.Tensor:
         """Env-unit actions [C, T, a] -> normalised model actions [T / frameskip, C, A]."""
-        chunks = self._norm.actions(actions, np.float32)
-        return torch.from_numpy(chunks).to(self.device).transpose(0, 1)
+        return self._norm.unroll_actions(actions, self.device)
 
     @torch.inference_mode()
     def final_latents(

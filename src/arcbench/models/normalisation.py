@@ -47,6 +47,16 @@ class Normalisation:
         chunks = model_actions(np.asarray(actions, dtype=dtype), self.frameskip)
         return (chunks - self.action_mean.astype(dtype)) / self.action_std.astype(dtype)
 
+    def unroll_actions(self, actions: np.ndarray, device: str = "cpu") -> Any:
+        """Env actions [C, T, a] -> the normalised model actions an unroll takes, time first:
+        float32 [T / frameskip, C, frameskip * a] on `device` (every model's `model_actions`).
+        torch is imported here, not at the top: the dataset and pool jobs use this module
+        without ever needing torch's import."""
+        import torch
+
+        chunks = self.actions(actions, np.float32)
+        return torch.from_numpy(chunks).to(device).transpose(0, 1)
+
     def proprio(self, proprio: np.ndarray, dtype: type = np.float64) -> np.ndarray:
         """Raw proprio [..., p] -> normalised, computed in `dtype`."""
         x = np.asarray(proprio, dtype=dtype)

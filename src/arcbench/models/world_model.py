@@ -79,8 +79,7 @@ class WorldModel:
     def model_actions(self, actions: np.ndarray) -> torch.Tensor:
         """Env-unit actions [C, T, a] -> normalised model actions [T / frameskip, C, frameskip * a]
         ("(f d)": the frameskip env actions of a chunk concatenated, f outer)."""
-        chunks = self._norm.actions(actions, np.float32)
-        return torch.from_numpy(chunks).to(self.device).transpose(0, 1)
+        return self._norm.unroll_actions(actions, self.device)
 
     @torch.inference_mode()
     def final_latents(
