@@ -46,15 +46,16 @@ def test_development_episodes_sit_beside_the_oracle(smoke: Workflow) -> None:
 
 
 def test_its_data_is_drawn_apart_from_every_pool_and_episode(smoke: Workflow) -> None:
-    """No start state of the lewm dataset is a start of a pool anchor, a closed-loop or a
-    development episode, or of the stand-ins' dataset."""
+    """No start state of the lewm dataset is a start of a pool anchor, of a closed-loop
+    episode of either family, or of the stand-ins' dataset. (The development episodes are the
+    closed-loop episodes' draw on a seed of their own, which their job checks is disjoint.)"""
     work = smoke.workdir
     for env in SCORED:
         starts = np.load(work / f"results/datasets/{env}/lewm/data.npz")["states"][:, 0]
         others = [np.load(work / f"results/datasets/{env}/data.npz")["states"][:, 0]]
         anchors = pd.read_parquet(work / f"results/candidates/{env}/test/anchors.parquet")
         others.append(np.stack(anchors["start"]))
-        for study in ("masking/{env}/local", "development/{env}/lewm"):
+        for study in ("masking/{env}/local", "masking/{env}/lewm"):
             episodes = pd.read_parquet(
                 work / f"results/closed_loop/{study.format(env=env)}/episodes.parquet"
             )

@@ -60,7 +60,8 @@ def test_worked_examples_are_scored_and_audited_by_the_same_rules(smoke: Workflo
     # the planner on the plug-in repeats the built-in model's episodes: the same Table 6 row
     ours = pd.read_csv(wf.workdir / "results/tables/plugin_masking.csv")
     builtin = pd.read_csv(smoke.workdir / "results/tables/masking.csv")
-    builtin = builtin[builtin["env"] == "pointmaze"].reset_index(drop=True)
+    builtin = builtin[(builtin["env"] == "pointmaze") & (builtin["model"] == "local")]
+    builtin = builtin.reset_index(drop=True)
     assert list(ours["model"]) == ["plugin_jepa_wm"]
     pd.testing.assert_frame_equal(ours.drop(columns="model"), builtin.drop(columns="model"))
     record = wf.arcbench("prov", "results/scores/pusht/test/plugin_random/plugin.parquet", "--json")
