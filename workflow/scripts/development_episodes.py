@@ -6,7 +6,7 @@ from tqdm import tqdm
 
 from arcbench.envs.registry import make_env
 from arcbench.infra.job import job
-from arcbench.models.world_model import load_world_model
+from arcbench.models.plugins import planning_model
 from arcbench.planning.diagnosis import development_variants, run_diagnosis
 from arcbench.planning.study import StudySpec, check_disjoint
 from arcbench.runtime import configure_torch
@@ -16,12 +16,7 @@ with job(snakemake) as j:
     configure_torch(j.threads, p.settings["device"])
     spec = StudySpec.from_params(p.study)
     check_disjoint(spec.env, spec.seeds, {**p.pool_seeds, **p.other_seeds})
-    model = load_world_model(
-        snakemake.input.encoder,
-        snakemake.input.predictor,
-        p.settings["official"],
-        p.settings["device"],
-    )
+    model = planning_model(snakemake.input, p.settings)  # the model the closed loop plans with
     env = make_env(spec.env, p.env_settings)
     planned = development_variants(spec)
     with tqdm(total=spec.episodes * len(planned), desc=f"{spec.env} development") as bar:
