@@ -130,10 +130,13 @@ examples:
 # `scoring:` by the score rule (traced, leakage-audited, fingerprinted by its source files) and
 # audited in results/tables/plugin_audits.csv; examples/ holds two worked ones.
 plugins: {}
-# Official mode (models: official): the released checkpoints and their dims. DATA_STATS are the
-# released normalisation statistics per env dimension; only Push-T's action statistics are
-# known to this project (DINO-WM's pusht_dset.py); the rest stay null, and official scoring of
-# an env refuses to run until they are configured.
+# Official mode (models: official): the released checkpoints and their dims. data_stats are the
+# released normalisation statistics per env dimension (per ONE env action; a model action tiles
+# them frameskip times), as the official code hard-codes them: facebookresearch/jepa-wms
+# @6eafb1486175935e4be1ded8b26fdc747ff57b7a, app/plan_common/datasets/__init__.py, DATA_STATS
+# (tests/data/official-data-stats.json is that table; a test checks these values equal it). An
+# env whose statistics are null is refused by official scoring. Frames, units and renderers of
+# each env against the release: docs/official-mode.md.
 official:
   encoder: {checkpoint: dinov2_vits14, img_size: 518, patch_size: 14, embed_dim: 384, depth: 12, num_heads: 6, mlp_ratio: 4.0}
   image_size: 224
@@ -141,16 +144,32 @@ official:
   envs:
     pusht:
       checkpoint: jepa_wm_pusht
-      data_stats: {action_mean: [-0.0087, 0.0068], action_std: [0.2019, 0.2002], proprio_mean: null, proprio_std: null}
+      data_stats:
+        action_mean: [-0.008700000122189522, 0.006800000090152025]
+        action_std: [0.20190000534057617, 0.20020000636577606]
+        proprio_mean: [236.61549377441406, 264.5674133300781, -2.9303202629089355, 2.543079137802124]
+        proprio_std: [101.12020111083984, 87.01119995117188, 74.8455581665039, 74.14009094238281]
     metaworld:
       checkpoint: jepa_wm_metaworld
-      data_stats: {action_mean: null, action_std: null, proprio_mean: null, proprio_std: null}
+      data_stats:
+        action_mean: [0.005723577458411455, 0.15735651552677155, -0.1396457850933075, 0.1998193860054016]
+        action_std: [0.7359239459037781, 0.73408043384552, 0.7182977199554443, 0.743205726146698]
+        proprio_mean: [-0.0029392109718173742, 0.6544238924980164, 0.15410053730010986, 0.6402314901351929]
+        proprio_std: [0.10431358963251114, 0.11230525374412537, 0.07981759309768677, 0.26138949394226074]
     pointmaze:
       checkpoint: jepa_wm_pointmaze
-      data_stats: {action_mean: null, action_std: null, proprio_mean: null, proprio_std: null}
+      data_stats:
+        action_mean: [7.821338658686727e-05, 0.0006003659800626338]
+        action_std: [0.5769129991531372, 0.577587902545929]
+        proprio_mean: [1.8130563497543335, 1.9377127885818481, -0.0039275349117815495, -0.019777977839112282]
+        proprio_std: [1.0055010318756104, 0.9630089402198792, 1.6802769899368286, 1.9319307804107666]
     wall:
       checkpoint: jepa_wm_wall
-      data_stats: {action_mean: null, action_std: null, proprio_mean: null, proprio_std: null}
+      data_stats:
+        action_mean: [-0.005564616061747074, 0.013197818771004677]
+        action_std: [0.752332866191864, 0.7466897964477539]
+        proprio_mean: [31.89451026916504, 31.81402015686035]
+        proprio_std: [17.663522720336914, 17.27516746520996]
   # The encoder swap in official mode (Table 3, Figure 2, Table 7): each released frozen encoder,
   # named by its `checkpoints:` entry, under a DINO-WM predictor at the encoder's width trained in
   # this DAG (the paper's swap models are not released) on the offline datasets re-rendered at

@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import pytest
+import yaml
+from conftest import REPO
 
 from arcbench.envs.registry import env_module
+from arcbench.infra.errors import ConfigError
 from arcbench.models.official import FRAMESKIP, OFFICIAL_DIMS, official_arch, official_data_stats
 
 OFFICIAL = {
@@ -41,3 +47,39 @@ def test_arch_and_stats_are_in_model_action_units() -> None:
     assert "checkpoint" not in arch["encoder"]
     stats = official_data_stats(OFFICIAL, "pusht")
     assert stats["action_mean"] == [0.1, 0.2] * FRAMESKIP and stats["frameskip"] == FRAMESKIP
+
+
+REFERENCE = json.loads((Path(__file__).parents[1] / "data/official-data-stats.json").read_text())
+CONFIG = yaml.safe_load((REPO / "config.yaml").read_text())["official"]
+
+
+@pytest.mark.parametrize("env", sorted(OFFICIAL_DIMS))
+def test_configured_statistics_are_the_released_ones(env: str) -> None:
+    """config.yaml's data_stats equal the official DATA_STATS (tests/data holds the reference,
+    copied from the release's app/plan_common/datasets/__init__.py at the commit it names)."""
+    released = REFERENCE["envs"][env]
+    stats = CONFIG["envs"][env]["data_stats"]
+    assert stats == {k: released[k] for k in stats}
+    assert (released["action_dim"], released["proprio_dim"]) == OFFICIAL_DIMS[env]
+    tiled = official_data_stats(CONFIG, env)
+    assert len(tiled["action_mean"]) == FRAMESKIP * OFFICIAL_DIMS[env][0]
+    assert len(tiled["proprio_std"]) == OFFICIAL_DIMS[env][1]
+
+
+def test_official_dims() -> None:
+    assert OFFICIAL_DIMS == {
+        "pusht": (2, 4),
+        "metaworld": (4, 4),
+        "pointmaze": (2, 4),
+        "wall": (2, 2),
+    }
+
+
+def test_statistics_of_the_wrong_length_are_refused() -> None:
+    wrong = {"envs": {"wall": {"data_stats": {**CONFIG["envs"]["wall"]["data_stats"]}}}}
+    wrong["envs"]["wall"]["data_stats"]["proprio_mean"] = [32.0, 32.0, 0.0, 0.0]
+    with pytest.raises(
+        ConfigError,
+        match=r"official\.envs\.wall\.data_stats\.proprio_mean: expected 2 values .* got 4",
+    ):
+        official_data_stats(wrong, "wall")

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from arcbench.infra.errors import ConfigError
+
 FRAMESKIP = 5
 # env -> (env action dim, proprio dim) of the official JEPA-WM envs
 OFFICIAL_DIMS: dict[str, tuple[int, int]] = {
@@ -47,8 +49,26 @@ def official_arch(official: dict[str, Any], env: str) -> dict[str, Any]:
 
 
 def official_data_stats(official: dict[str, Any], env: str) -> dict[str, Any]:
-    """The released normalisation statistics of `env`, in model-action units."""
+    """The released normalisation statistics of `env`, in model-action units.
+
+    A value of the wrong length (say, statistics tiled already, or another env's) is refused
+    here, naming the key and both lengths: the model would otherwise broadcast or crash deep in
+    a score job. A null value is passed on: the model loader refuses it when the env is scored.
+    """
     stats = official["envs"][env]["data_stats"]
+    action_dim, proprio_dim = OFFICIAL_DIMS[env]
+    for key, dim in (
+        ("action_mean", action_dim),
+        ("action_std", action_dim),
+        ("proprio_mean", proprio_dim),
+        ("proprio_std", proprio_dim),
+    ):
+        if stats[key] is not None and len(stats[key]) != dim:
+            raise ConfigError(
+                f"config official.envs.{env}.data_stats.{key}: expected {dim} values "
+                f"(one per {'env action' if key.startswith('action') else 'proprio'} dim), "
+                f"got {len(stats[key])}"
+            )
     return {
         "action_mean": _tiled(stats["action_mean"]),
         "action_std": _tiled(stats["action_std"]),
