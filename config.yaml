@@ -96,6 +96,13 @@ scoring:
   batch: 32 # candidates per unroll: measured fastest on 2 cores (the intermediates stay in cache)
   alpha: 0.1 # proprio weight of the objectives, as every released sim config
   ctxt_window: 2
+# The cost-definition sensitivity (results/tables/cost_definition_sensitivity.csv): Table 2
+# under the official evaluation's true cost (arcbench.audit.cost_definitions) beside ours. An
+# anchor is useful under it when its official costs spread past useful_tau, envs.useful_tau
+# converted to the official units: PointMaze the same (world units), Wall x 64 (pixels), Push-T
+# x 512 (pixels), MetaWorld the same (metres).
+cost_sensitivity:
+  useful_tau: {pointmaze: 0.05, wall: 0.64, pusht: 5.12, metaworld: 0.005}
 # Audit summaries: percentile bootstrap over anchors.
 audits:
   level: 0.95

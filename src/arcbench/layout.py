@@ -27,6 +27,8 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "anchors": ("anchors", "results/candidates/{env}/{split}/anchors.parquet"),
     "candidates": ("candidates", "results/candidates/{env}/{split}/candidates.parquet"),
     "costs": ("costs", "results/candidates/{env}/{split}/costs.parquet"),
+    # the official evaluation's cost of the same terminals (arcbench.audit.cost_definitions)
+    "official_costs": ("costs", "results/candidates/{env}/{split}/official_costs.parquet"),
     "encoder": ("model", "results/models/{env}/{variant}/encoder.pth"),
     "predictor": ("model", "results/models/{env}/{variant}/predictor.pth"),
     "predictor_epochs": ("model", "results/models/{env}/{variant}/predictor_ep{epochs}.pth"),

@@ -147,3 +147,23 @@ def test_typeset_cells() -> None:
         {"strong_mirage_anchors": 3, "useful": 8, "strong_mirage_rate": 0.375}
     )
     assert cells == {"mirage": "3/8", "pct": "37.5"}
+
+
+def test_cost_sensitivity_table_is_its_row_builder(smoke: Workflow, monkeypatch) -> None:
+    """The table is its rows; Wall's official cost (pixels) is our cost (pixels / 64) x 64,
+    recomputed here from the two stored artifacts."""
+    monkeypatch.chdir(smoke.workdir)
+    envs = ("pusht", "metaworld", "pointmaze", "wall")
+    entries = [
+        {**e, "official_costs": layout.path("official_costs", env=e["env"], split="test")}
+        for e in _entries(envs, ("local",))
+    ]
+    table = rows.cost_definition_sensitivity(entries, _settings(smoke))
+    assert table_bytes(table, rows.COST_DEFINITION_SENSITIVITY) == _table(
+        "cost_definition_sensitivity"
+    )
+    assert [r["env"] for r in table] == [e for e in envs for _ in range(3)]
+    assert all(0 <= r["best_changed"] <= 1 and r["useful"] <= r["anchors"] for r in table)
+    ours = pd.read_parquet(layout.path("costs", env="wall", split="test"))
+    official = pd.read_parquet(layout.path("official_costs", env="wall", split="test"))
+    np.testing.assert_allclose(official["official_cost"], 64 * ours["true_cost"], rtol=1e-12)

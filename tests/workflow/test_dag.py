@@ -206,6 +206,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     model_tables = one(
         "undertraining_table",
         "official_audits",
+        "cost_definition_sensitivity",
         "lewm_audits",
         "maze_mirage",
         "vjepa_encoder_swap",
@@ -252,6 +253,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         ),
         "src/arcbench/audit/summaries.py": one(
             "undertraining_table",
+            "cost_definition_sensitivity",
             "lewm_audits",
             "family_decomposition",
             "maze_mirage",
@@ -288,6 +290,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         },
         "src/arcbench/pools/execution.py": {
             "candidate_costs": total,
+            "official_costs": len(scored),  # the official cost of every scored test pool
             "diagnostic_score": topology,
             **model_tables,
             **probe_chain,
@@ -317,6 +320,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/envs/wall.py": {
             "candidate_pool": n_pools["wall"],
             "candidate_costs": n_pools["wall"],
+            **one("official_costs", "cost_definition_sensitivity"),
             "probe_features": n_pools["wall"],
             "leakage_audit": 4,  # local/wall, lewm/wall, probe/wall, masking/wall
             **one("dataset", "train_encoder", "train_predictor", "reproducibility"),
@@ -350,6 +354,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **development,
             "candidate_pool": total,
             "candidate_costs": total,
+            "official_costs": len(scored),
             "diagnostic_score": topology,
             **one("topology_stress", "figure_examples"),
             **models,

@@ -48,3 +48,24 @@ rule candidate_costs:
         tau=useful_tau,
     script:
         "../scripts/candidate_costs.py"
+
+
+# The official evaluation's cost of the executed terminals (a sensitivity of Table 2 to the cost
+# definition): its own held-out artifact, so costs.parquet stays as it is.
+rule official_costs:
+    input:
+        anchors=P.anchors,
+        costs=P.costs,
+    output:
+        P.official_costs,
+    log:
+        "logs/official_costs/{env}/{split}.log",
+    wildcard_constraints:
+        env="|".join(OFFICIAL_COST_ENVS),
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("official_costs.py"),
+        tau=official_useful_tau,
+    script:
+        "../scripts/official_costs.py"

@@ -19,7 +19,7 @@ try:
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint
     from arcbench.models.backbones import official_order, swap_arch, swap_backbones
-    from arcbench.models.official import official_arch, official_data_stats
+    from arcbench.models.official import OFFICIAL_DIMS, official_arch, official_data_stats
     from arcbench.models.plugin_specs import plugin_specs, source_fingerprint
     from arcbench.models.plugin_specs import source_files as plugin_source_files
     from arcbench.planning.params import gap_params, study_params
@@ -90,6 +90,9 @@ LOCKS = (
     if Path(config["locks"]).is_absolute() or REPO.resolve() == Path.cwd().resolve()
     else REPO / config["locks"]
 )
+# The envs with an official evaluation cost (arcbench.audit.cost_definitions.OFFICIAL_COSTS
+# defines one for each env of the release; a test checks they are the same).
+OFFICIAL_COST_ENVS = tuple(sorted(OFFICIAL_DIMS))
 # The figures, each drawn from the table `layout.table_of` names (arcbench.report.figures.FIGURES;
 # not imported here, so that parsing the DAG does not load matplotlib).
 FIGURES = (

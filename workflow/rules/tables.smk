@@ -38,6 +38,24 @@ rule official_audits:
         "../scripts/official_audits.py"
 
 
+# Table 2's columns under the official evaluation's true cost beside ours (a sensitivity).
+rule cost_definition_sensitivity:
+    input:
+        cost_sensitivity_inputs,
+    output:
+        **table_files("cost_definition_sensitivity"),
+    log:
+        "logs/cost_definition_sensitivity/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("cost_definition_sensitivity.py"),
+        entries=cost_sensitivity_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/cost_definition_sensitivity.py"
+
+
 # Users' world models (plug-ins) audited exactly as Table 2: same script, same columns.
 use rule official_audits as plugin_audits with:
     input:

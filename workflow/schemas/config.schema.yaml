@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, lewm, scoring, official, audits, probe, budget, examples, closed_loop, cadence, gap, topology]
+required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs, scales, local_models, lewm, scoring, official, audits, cost_sensitivity, probe, budget, examples, closed_loop, cadence, gap, topology]
 properties:
   scale:
     description: which counts to use
@@ -264,6 +264,18 @@ properties:
       batch: {type: integer, minimum: 1}
       alpha: {type: number, minimum: 0}
       ctxt_window: {type: integer, minimum: 1}
+  cost_sensitivity:
+    description: the official evaluation's true cost beside ours (cost_definition_sensitivity table)
+    type: object
+    additionalProperties: false
+    required: [useful_tau]
+    properties:
+      useful_tau:
+        type: object
+        additionalProperties: false
+        required: [pointmaze, wall, pusht, metaworld]
+        patternProperties:
+          ".*": {type: number, minimum: 0}
   audits:
     type: object
     additionalProperties: false

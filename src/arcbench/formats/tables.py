@@ -47,6 +47,14 @@ COSTS = pa.schema(
         ("useful", pa.bool_()),  # per anchor: max - min true cost over its candidates > tau
     ]
 )
+OFFICIAL_COSTS = pa.schema(  # the official evaluation's cost of the same terminals (sensitivity)
+    [
+        ("anchor_id", pa.int64()),
+        ("cand_id", pa.int64()),
+        ("official_cost", pa.float64()),
+        ("useful", pa.bool_()),  # per anchor: max - min official cost > the official tau
+    ]
+)
 SCORES = pa.schema(
     [
         ("anchor_id", pa.int64()),
@@ -77,6 +85,7 @@ SORT_KEYS = {
     "anchors": ["anchor_id"],
     "candidates": ["anchor_id", "cand_id"],
     "costs": ["anchor_id", "cand_id"],
+    "official_costs": ["anchor_id", "cand_id"],
     "episodes": ["seed", "episode", "k"],
     "mirage_probe": ["seed", "episode"],
     "gap_episodes": ["seed", "episode"],
@@ -142,6 +151,7 @@ SCHEMAS = {
     "anchors": ANCHORS,
     "candidates": CANDIDATES,
     "costs": COSTS,
+    "official_costs": OFFICIAL_COSTS,
     "scores": SCORES,
     "alternatives": ALTERNATIVES,
     "terminals": TERMINALS,

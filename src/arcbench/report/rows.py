@@ -12,7 +12,7 @@ from typing import Any
 
 import pandas as pd
 
-from arcbench.audit import metrics, stats
+from arcbench.audit import cost_definitions, metrics, stats
 from arcbench.audit.summaries import model_label, regret_cell, summarise_entry
 from arcbench.formats import tables
 from arcbench.report.writers import TexSpec
@@ -190,3 +190,49 @@ def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
                 }
             )
     return rows
+
+
+def cost_definition_sensitivity(entries: list[Entry], settings: dict[str, Any]) -> Rows:
+    """Table 2's columns under this project's true cost and under the official evaluation's
+    (`arcbench.audit.cost_definitions`), per env, on the project's useful anchors."""
+    rows = []
+    for entry in entries:
+        scores = tables.read("scores", entry["scores"])
+        official = tables.read("official_costs", entry["official_costs"])
+        for row in cost_definitions.sensitivity(
+            scores, tables.read("costs", entry["costs"]), official, settings
+        ):
+            rows.append({"env": entry["env"], "model": model_label(scores), **row})
+    return rows
+
+
+def _interval(row: dict[str, Any], key: str) -> str:
+    """`mean [lo, hi]` of one definition's (or the difference's) columns; a dash where the
+    difference is not defined (regret is in each cost's own units)."""
+    if pd.isna(row[key]):
+        return "--"
+    return f"{row[key]:.3f} [{row[f'{key}_ci_low']:.3f}, {row[f'{key}_ci_high']:.3f}]"
+
+
+COST_DEFINITION_SENSITIVITY = TexSpec(
+    [
+        ("env", "Environment"),
+        ("metric", "Metric"),
+        ("useful", "Useful (ours)"),
+        ("useful_official", "Useful (official)"),
+        ("best_changed", "Best changes"),
+        ("ours_cell", "Ours [95\\% CI]"),
+        ("official_cell", "Official [95\\% CI]"),
+        ("diff_cell", "Official $-$ ours [95\\% CI]"),
+    ],
+    "Sensitivity of the fixed-candidate audit to the true-cost definition: this project's "
+    "(task coordinates in comparable units) against the official evaluation's state distance "
+    "(raw state L2; MetaWorld: tcp to target), on the same executed terminals and the project's "
+    "useful anchors. Best changes: the fraction of those anchors whose best candidates under the "
+    "two definitions share none.",
+    lambda row: {
+        "ours_cell": _interval(row, "ours"),
+        "official_cell": _interval(row, "official"),
+        "diff_cell": _interval(row, "diff"),
+    },
+)

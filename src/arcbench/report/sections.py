@@ -57,6 +57,7 @@ PAGES = (
     Page("vjepa_masking", "table", PLANNING, "5.3 Encoder-swap cadence"),
     Page("vjepa_replan_k", "figure", PLANNING, "5.3 Encoder-swap cadence"),
     Page("undertraining", "table", CONTROLS, "Undertraining"),
+    Page("cost_definition_sensitivity", "table", CONTROLS, "Cost definition"),
     Page("plugin_audits", "table", CONTROLS, "Plug-ins"),
     Page("paper_comparison", "table", CONTROLS, "Paper comparison"),
 )

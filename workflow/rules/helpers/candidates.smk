@@ -20,3 +20,8 @@ def lock_file(wildcards):
 
 def lock_settings(wildcards):
     return {"dir": str(LOCKS), "scale": SCALE}
+
+
+def official_useful_tau(wildcards):
+    """The `useful` threshold of the official costs, in their units."""
+    return config["cost_sensitivity"]["useful_tau"][wildcards.env]

@@ -56,6 +56,21 @@ def official_audits_entries(wildcards):
     return pool_entries(("pusht", "metaworld"), [MODEL])
 
 
+def cost_sensitivity_entries(wildcards):
+    """Every scored env with an official cost, under the configured model, with the official
+    costs of its test pool."""
+    envs = [env for env in config["scoring"]["envs"] if env in OFFICIAL_COST_ENVS]
+    return [
+        {**entry, "official_costs": path("official_costs", env=entry["env"], split="test")}
+        for entry in pool_entries(envs, [MODEL])
+    ]
+
+
+def cost_sensitivity_inputs(wildcards):
+    entries = cost_sensitivity_entries(wildcards)
+    return audited_files(entries) + entry_files(entries, ("official_costs",))
+
+
 def plugin_audits_entries(wildcards):
     """Every scored env's test pool under each plug-in (Table 2's columns): a latent plug-in
     with the official L2 objective, a scorer plug-in with its own scores."""
