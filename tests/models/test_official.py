@@ -5,13 +5,20 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from conftest import REPO
 
 from arcbench.envs.registry import env_module
 from arcbench.infra.errors import ConfigError
-from arcbench.models.official import FRAMESKIP, OFFICIAL_DIMS, official_arch, official_data_stats
+from arcbench.models.official import (
+    FRAMESKIP,
+    OFFICIAL_DIMS,
+    official_arch,
+    official_data_stats,
+    stats_comparison,
+)
 
 OFFICIAL = {
     "image_size": 224,
@@ -83,3 +90,24 @@ def test_statistics_of_the_wrong_length_are_refused() -> None:
         match=r"official\.envs\.wall\.data_stats\.proprio_mean: expected 2 values .* got 4",
     ):
         official_data_stats(wrong, "wall")
+
+
+def test_stats_comparison_folds_model_actions_back_to_one_env_action() -> None:
+    """A chunk of 5 env actions whose positions have means 0..4 and std 1 pools to mean 2 and
+    std sqrt(1 + var(0..4)) = sqrt(3); proprio compares as it is."""
+    ours = {
+        "action_mean": [float(p) for p in range(5) for _ in range(2)],
+        "action_std": [1.0] * 10,
+        "proprio_mean": [30.0, 34.0],
+        "proprio_std": [17.0, 34.0],
+        "frameskip": 5,
+    }
+    rows = {(r["quantity"], r["dim"]): r for r in stats_comparison(ours, CONFIG, "wall")}
+    assert rows[("action", 0)]["ours_mean"] == 2.0
+    assert rows[("action", 1)]["ours_std"] == pytest.approx(np.sqrt(3.0))
+    released = REFERENCE["envs"]["wall"]
+    proprio = rows[("proprio", 1)]
+    assert proprio["official_mean"] == released["proprio_mean"][1]
+    assert proprio["std_ratio"] == pytest.approx(34.0 / released["proprio_std"][1])
+    offset = (30.0 - released["proprio_mean"][0]) / released["proprio_std"][0]
+    assert rows[("proprio", 0)]["mean_offset_in_official_std"] == pytest.approx(offset)

@@ -167,3 +167,16 @@ def test_cost_sensitivity_table_is_its_row_builder(smoke: Workflow, monkeypatch)
     ours = pd.read_parquet(layout.path("costs", env="wall", split="test"))
     official = pd.read_parquet(layout.path("official_costs", env="wall", split="test"))
     np.testing.assert_allclose(official["official_cost"], 64 * ours["true_cost"], rtol=1e-12)
+
+
+def test_data_stats_table_is_its_row_builder(smoke: Workflow, monkeypatch) -> None:
+    monkeypatch.chdir(smoke.workdir)
+    config = load_yaml(smoke.repo / "config.yaml")
+    envs = sorted(
+        set(config["scales"]["smoke"]["datasets"]) & {"pusht", "metaworld", "pointmaze", "wall"}
+    )
+    files = {env: layout.path("dataset_stats", env=env) for env in envs}
+    table = rows.data_stats_comparison(files, config["official"])
+    assert table_bytes(table, rows.DATA_STATS_COMPARISON) == _table("data_stats_comparison")
+    dims = {"pusht": 2 + 4, "metaworld": 4 + 4, "pointmaze": 2 + 4, "wall": 2 + 2}
+    assert len(table) == sum(dims[env] for env in envs)

@@ -19,7 +19,11 @@ try:
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint
     from arcbench.models.backbones import official_order, swap_arch, swap_backbones
-    from arcbench.models.official import OFFICIAL_DIMS, official_arch, official_data_stats
+    from arcbench.models.official import (
+        OFFICIAL_DIMS,
+        official_arch,
+        official_data_stats,
+    )
     from arcbench.models.plugin_specs import plugin_specs, source_fingerprint
     from arcbench.models.plugin_specs import source_files as plugin_source_files
     from arcbench.planning.params import gap_params, study_params

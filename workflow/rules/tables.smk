@@ -56,6 +56,28 @@ rule cost_definition_sensitivity:
         "../scripts/cost_definition_sensitivity.py"
 
 
+# Our offline datasets' action and proprio statistics beside the released DATA_STATS.
+rule data_stats_comparison:
+    input:
+        unpack(stats_comparison_inputs),
+    output:
+        **table_files("data_stats_comparison"),
+    log:
+        "logs/data_stats_comparison/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("data_stats_comparison.py"),
+        official={
+            "envs": {
+                env: {"data_stats": config["official"]["envs"][env]["data_stats"]}
+                for env in OFFICIAL_COST_ENVS
+            }
+        },
+    script:
+        "../scripts/data_stats_comparison.py"
+
+
 # Users' world models (plug-ins) audited exactly as Table 2: same script, same columns.
 use rule official_audits as plugin_audits with:
     input:

@@ -89,6 +89,7 @@ def all_targets():
         + [path("reproducibility"), path("leakage_all")]
         + (table_outputs("undertraining") if local else [])
         + table_outputs("official_audits", "maze_mirage", "cost_definition_sensitivity")
+        + table_outputs("data_stats_comparison")
         + table_outputs("vjepa_encoder_swap", "family_decomposition")
         + table_outputs("repair")
         + [path("selection_audit"), path("reruns")]

@@ -6,12 +6,15 @@ statistics are tiled `frameskip` times. The dims are those of the official envs;
 simulators must agree with them (a unit test checks every `Env` class against this table), or a
 released checkpoint would be fed the wrong shapes.
 
-Pure Python on config values (no torch), because the workflow calls it while building the DAG.
+Plain Python and numpy on config values (no torch), because the workflow calls it while
+building the DAG.
 """
 
 from __future__ import annotations
 
 from typing import Any
+
+import numpy as np
 
 from arcbench.infra.errors import ConfigError
 
@@ -76,3 +79,51 @@ def official_data_stats(official: dict[str, Any], env: str) -> dict[str, Any]:
         "proprio_std": stats["proprio_std"],
         "frameskip": FRAMESKIP,
     }
+
+
+def _per_env_action(
+    mean: list[float], std: list[float], frameskip: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Model-action ("(f d)" chunk) statistics folded back to one env action: the pooled mean
+    and std over the `frameskip` positions of a chunk (equal counts at each position)."""
+    m = np.asarray(mean, dtype=float).reshape(frameskip, -1)
+    v = np.asarray(std, dtype=float).reshape(frameskip, -1) ** 2
+    pooled = m.mean(axis=0)
+    return pooled, np.sqrt((v + m**2).mean(axis=0) - pooled**2)
+
+
+def stats_comparison(
+    ours: dict[str, Any], official: dict[str, Any], env: str
+) -> list[dict[str, Any]]:
+    """Per action and proprio dim of `env`: our offline dataset's mean and std (its
+    `stats.json`, in model-action units) beside the released DATA_STATS (config, per env
+    action), the mean's offset in released stds and the std ratio. Our collection policies are
+    not the release's, so these differ by design; the table says by how much, so that a user of
+    the released checkpoints knows how far from their training distribution our pools sit."""
+    released = official["envs"][env]["data_stats"]
+    action_mean, action_std = _per_env_action(
+        ours["action_mean"], ours["action_std"], ours["frameskip"]
+    )
+    rows = []
+    for quantity, mean, std in (
+        ("action", action_mean, action_std),
+        ("proprio", np.asarray(ours["proprio_mean"]), np.asarray(ours["proprio_std"])),
+    ):
+        ref_mean = released[f"{quantity}_mean"] or [float("nan")] * len(mean)  # null: unknown
+        ref_std = released[f"{quantity}_std"] or [float("nan")] * len(mean)
+        for dim in range(len(mean)):
+            rows.append(
+                {
+                    "env": env,
+                    "quantity": quantity,
+                    "dim": dim,
+                    "ours_mean": float(mean[dim]),
+                    "ours_std": float(std[dim]),
+                    "official_mean": ref_mean[dim],
+                    "official_std": ref_std[dim],
+                    "mean_offset_in_official_std": (float(mean[dim]) - ref_mean[dim])
+                    / ref_std[dim],
+                    "std_ratio": float(std[dim]) / ref_std[dim],
+                }
+            )
+    return rows

@@ -58,6 +58,7 @@ PAGES = (
     Page("vjepa_replan_k", "figure", PLANNING, "5.3 Encoder-swap cadence"),
     Page("undertraining", "table", CONTROLS, "Undertraining"),
     Page("cost_definition_sensitivity", "table", CONTROLS, "Cost definition"),
+    Page("data_stats_comparison", "table", CONTROLS, "Dataset statistics"),
     Page("plugin_audits", "table", CONTROLS, "Plug-ins"),
     Page("paper_comparison", "table", CONTROLS, "Paper comparison"),
 )

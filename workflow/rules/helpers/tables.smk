@@ -61,7 +61,10 @@ def cost_sensitivity_entries(wildcards):
     costs of its test pool."""
     envs = [env for env in config["scoring"]["envs"] if env in OFFICIAL_COST_ENVS]
     return [
-        {**entry, "official_costs": path("official_costs", env=entry["env"], split="test")}
+        {
+            **entry,
+            "official_costs": path("official_costs", env=entry["env"], split="test"),
+        }
         for entry in pool_entries(envs, [MODEL])
     ]
 
@@ -69,6 +72,16 @@ def cost_sensitivity_entries(wildcards):
 def cost_sensitivity_inputs(wildcards):
     entries = cost_sensitivity_entries(wildcards)
     return audited_files(entries) + entry_files(entries, ("official_costs",))
+
+
+def stats_comparison_inputs(wildcards):
+    """The dataset statistics of every released env with a dataset at this scale, by env."""
+    datasets = config["scales"][SCALE]["datasets"]
+    return {
+        env: path("dataset_stats", env=env)
+        for env in OFFICIAL_COST_ENVS
+        if env in datasets
+    }
 
 
 def plugin_audits_entries(wildcards):
