@@ -7,9 +7,13 @@ STAMP := $(VENV)/.installed
 TARGET ?= results/tables/official_audits.csv
 PIP_QUIET := --quiet --disable-pip-version-check --no-input
 
-.PHONY: run test bench lock lint venv sysdeps sysdeps-test report
+.PHONY: help run smoke test bench lock lint venv sysdeps sysdeps-test report
 
-venv: $(STAMP)
+# `make help` lists every target with the line after its `## ` marker.
+help: ## this list
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/^([a-z-]+):.*## (.*)$$/  make \1\t\2/' | expand -t 16
+
+venv: $(STAMP) ## create .venv from environment.lock (when missing or older than the lock)
 
 # System packages the workflow and tests need, as command:package: strace (the leakage audit
 # traces scorer jobs), Chromium and its driver (the report test clicks through the HTML report),
@@ -45,19 +49,28 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -c "import arcbench, torch, snakemake; assert torch.__version__.startswith('2.13.0'), torch.__version__"
 	touch $(STAMP)
 
-run: sysdeps $(STAMP)
+run: sysdeps $(STAMP) ## the main job: Table 2 (results/tables/official_audits.csv), default config
 	$(BIN)/snakemake --cores all $(TARGET)
+
+# The whole DAG at smoke scale in a scratch working directory of its own (its own store too),
+# so it never mixes with the checkout's results.
+SMOKE_DIR ?= .smoke
+smoke: sysdeps $(STAMP) ## every table and figure at smoke scale, in .smoke/ (SMOKE_DIR=...)
+	mkdir -p $(SMOKE_DIR)
+	printf 'scale: smoke\nstore: %s/.arcbench/store\n' "$(abspath $(SMOKE_DIR))" > $(SMOKE_DIR)/overlay.yaml
+	$(BIN)/snakemake --cores all -s $(CURDIR)/Snakefile --directory $(abspath $(SMOKE_DIR)) --configfile $(abspath $(SMOKE_DIR))/overlay.yaml all
+	@echo "smoke results: $(abspath $(SMOKE_DIR))/results"
 
 # The HTML report of the configured run: every table and figure with caption and lineage,
 # grouped by the paper's sections (builds what is missing first).
 REPORT ?= results/report.html
-report: sysdeps $(STAMP)
+report: sysdeps $(STAMP) ## the HTML report (results/report.html) of every table and figure
 	$(BIN)/snakemake --cores all report_pages
 	$(BIN)/snakemake --report $(REPORT) report_pages
 
 # Two xdist workers: the users of the smoke build run in order on one (tests/conftest.py),
 # the other tests beside them on the other.
-test: sysdeps-test $(STAMP)
+test: sysdeps-test $(STAMP) ## set-up, then the whole test suite
 	$(BIN)/pytest -n 2 --dist loadgroup
 
 # The planner's peer benchmark runs in a venv of its own: our lock plus the peer package,
@@ -73,11 +86,11 @@ $(BENCH_STAMP): environment.lock bench/peer-requirements.txt pyproject.toml
 	$(BENCH_VENV)/bin/python -c "import importlib.util as u, torch; assert u.find_spec('stable_worldmodel'), 'no stable-worldmodel'; assert torch.__version__.startswith('2.13.0'), torch.__version__"
 	touch $(BENCH_STAMP)
 
-bench: $(STAMP) $(BENCH_STAMP)
+bench: $(STAMP) $(BENCH_STAMP) ## speed benchmarks, as ratios against raw limits measured in the same run
 	$(BIN)/python -m bench
 	$(BENCH_VENV)/bin/python -m bench.peer_cem
 
-lint: $(STAMP)
+lint: $(STAMP) ## ruff, snakefmt and snakemake --lint
 	$(BIN)/ruff check src tests bench workflow/scripts examples
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/snakemake --lint
@@ -88,7 +101,7 @@ lint: $(STAMP)
 # constraints (as pip-compile keeps existing pins): a package added to requirements.in is
 # resolved against them and nothing else moves. To upgrade, delete environment.lock first.
 LOCK_KEEP := $(if $(wildcard environment.lock),-c environment.lock)
-lock:
+lock: ## regenerate environment.lock from requirements.in (current pins kept)
 	rm -rf .lock-venv
 	$(PYTHON) -m venv .lock-venv
 	.lock-venv/bin/pip install $(PIP_QUIET) torch==2.13.0 $(LOCK_KEEP)

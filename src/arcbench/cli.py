@@ -14,6 +14,7 @@ from typing import Any
 
 import yaml
 
+from arcbench import __version__
 from arcbench.infra.environment import REPO_ROOT
 from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.gc import gc
@@ -172,6 +173,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="arcbench", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"arcbench {__version__}")
     parser.add_argument(
         "--store",
         help="store root (default: $ARCBENCH_STORE, config.yaml `store:`, .arcbench/store)",
