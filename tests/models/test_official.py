@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from arcbench.models.official import (
     OFFICIAL_DIMS,
     official_arch,
     official_data_stats,
+    released_stats_mismatches,
     stats_comparison,
 )
 
@@ -60,17 +62,25 @@ REFERENCE = json.loads((Path(__file__).parents[1] / "data/official-data-stats.js
 CONFIG = yaml.safe_load((REPO / "config.yaml").read_text())["official"]
 
 
-@pytest.mark.parametrize("env", sorted(OFFICIAL_DIMS))
-def test_configured_statistics_are_the_released_ones(env: str) -> None:
+def test_configured_statistics_are_the_released_ones() -> None:
     """config.yaml's data_stats equal the official DATA_STATS (tests/data holds the reference,
     copied from the release's app/plan_common/datasets/__init__.py at the commit it names)."""
-    released = REFERENCE["envs"][env]
-    stats = CONFIG["envs"][env]["data_stats"]
-    assert stats == {k: released[k] for k in stats}
-    assert (released["action_dim"], released["proprio_dim"]) == OFFICIAL_DIMS[env]
-    tiled = official_data_stats(CONFIG, env)
-    assert len(tiled["action_mean"]) == FRAMESKIP * OFFICIAL_DIMS[env][0]
-    assert len(tiled["proprio_std"]) == OFFICIAL_DIMS[env][1]
+    assert released_stats_mismatches(CONFIG, REFERENCE) == []
+    for env, (action_dim, proprio_dim) in OFFICIAL_DIMS.items():
+        tiled = official_data_stats(CONFIG, env)
+        assert len(tiled["action_mean"]) == FRAMESKIP * action_dim
+        assert len(tiled["proprio_std"]) == proprio_dim
+
+
+def test_the_statistics_check_catches_a_changed_value_and_swapped_dims() -> None:
+    changed = copy.deepcopy(CONFIG)
+    changed["envs"]["pointmaze"]["data_stats"]["proprio_mean"][0] += 1e-6
+    wall = changed["envs"]["wall"]["data_stats"]
+    wall["proprio_std"] = wall["proprio_std"][::-1]
+    found = released_stats_mismatches(changed, REFERENCE)
+    assert [line.split(":")[0] for line in found] == ["pointmaze.proprio_mean", "wall.proprio_std"]
+    del changed["envs"]["pusht"]["data_stats"]
+    assert "pusht: no data_stats configured" in released_stats_mismatches(changed, REFERENCE)
 
 
 def test_official_dims() -> None:

@@ -127,3 +127,24 @@ def stats_comparison(
                 }
             )
     return rows
+
+
+def released_stats_mismatches(official: dict[str, Any], released: dict[str, Any]) -> list[str]:
+    """Where configured `data_stats` differ from a released DATA_STATS table (the layout of
+    tests/data/official-data-stats.json: per env its dims and per-dim lists), one line each
+    naming the env, key and both values; empty when every configured env carries the release's
+    numbers exactly."""
+    out = []
+    for env, entry in released["envs"].items():
+        stats = official["envs"].get(env, {}).get("data_stats")
+        if stats is None:
+            out.append(f"{env}: no data_stats configured")
+            continue
+        if (entry["action_dim"], entry["proprio_dim"]) != OFFICIAL_DIMS[env]:
+            out.append(
+                f"{env}: released dims {entry['action_dim']}/{entry['proprio_dim']}, OFFICIAL_DIMS {OFFICIAL_DIMS[env]}"
+            )
+        for key in ("action_mean", "action_std", "proprio_mean", "proprio_std"):
+            if stats.get(key) != entry[key]:
+                out.append(f"{env}.{key}: configured {stats.get(key)}, released {entry[key]}")
+    return out
