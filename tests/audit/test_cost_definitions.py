@@ -5,17 +5,14 @@ from __future__ import annotations
 import io
 
 import numpy as np
-import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from arcbench.audit.cost_definitions import OFFICIAL_COSTS, official_costs, sensitivity
+from arcbench.audit.cost_definitions import OFFICIAL_COSTS, official_costs
 from arcbench.envs.metaworld import MetaWorldEnv
 from arcbench.envs.pusht import PushTEnv
 from arcbench.formats import tables
 from arcbench.models.official import OFFICIAL_DIMS
-
-SETTINGS = {"level": 0.95, "resamples": 1000, "seed": 0}
 
 
 def test_one_official_cost_per_released_env() -> None:
@@ -48,7 +45,7 @@ def test_metaworld_cost_is_tcp_to_target_of_the_simulators_state() -> None:
     np.testing.assert_array_equal(OFFICIAL_COSTS["metaworld"](states, states[:1]), expected)
 
 
-def _pool(ours: dict[int, list[float]], goals: dict[int, list[float]], terminals: dict[int, list]):
+def pool(ours: dict[int, list[float]], goals: dict[int, list[float]], terminals: dict[int, list]):
     anchors = tables.to_bytes(
         "anchors",
         {
@@ -79,38 +76,10 @@ def _pool(ours: dict[int, list[float]], goals: dict[int, list[float]], terminals
 def test_official_costs_table_and_its_useful_rule() -> None:
     goals = {0: [10.0, 10.0], 1: [40.0, 40.0]}
     terminals = {0: [[10.0, 10.0], [13.0, 14.0]], 1: [[40.0, 40.5], [40.0, 40.2]]}
-    anchors, costs = _pool({0: [0.0, 0.078], 1: [0.0078, 0.003]}, goals, terminals)
+    anchors, costs = pool({0: [0.0, 0.078], 1: [0.0078, 0.003]}, goals, terminals)
     table = pq.read_table(io.BytesIO(official_costs("wall", anchors, costs, tau=0.64)))
     assert table.schema.equals(tables.SCHEMAS["official_costs"])
     assert table.column("official_cost").to_pylist() == pytest.approx([0.0, 5.0, 0.5, 0.2])
     assert table.column("useful").to_pylist() == [True, True, False, False]
     with pytest.raises(ValueError, match="umaze: no official cost"):
         official_costs("umaze", anchors, costs, tau=1.0)
-
-
-def test_sensitivity_counts_changed_bests_and_pairs_the_metrics() -> None:
-    """Anchor 0: the official cost reverses our order (its best changes, our top-1 pick turns
-    wrong); anchor 1: same best under both."""
-    goals = {0: [0.0, 0.0], 1: [0.0, 0.0]}
-    terminals = {a: [[0.0, 0.0]] * 3 for a in goals}
-    _, costs = _pool({0: [0.0, 1.0, 2.0], 1: [0.0, 1.0, 2.0]}, goals, terminals)
-    scores = pa.table(
-        {"anchor_id": [0, 0, 0, 1, 1, 1], "cand_id": [0, 1, 2] * 2, "score": [1.0, 2.0, 3.0] * 2}
-    )
-    official = pa.table(
-        {
-            "anchor_id": [0, 0, 0, 1, 1, 1],
-            "cand_id": [0, 1, 2] * 2,
-            "official_cost": [2.0, 1.0, 0.0, 0.0, 5.0, 9.0],
-            "useful": [True] * 6,
-        },
-        schema=tables.SCHEMAS["official_costs"],
-    )
-    rows = {r["metric"]: r for r in sensitivity(scores, costs, official, SETTINGS)}
-    assert set(rows) == {"regret", "wrong_rate", "hit@1"}
-    wrong = rows["wrong_rate"]
-    assert (wrong["useful"], wrong["useful_official"], wrong["best_changed"]) == (2, 2, 0.5)
-    assert (wrong["ours"], wrong["official"], wrong["diff"]) == (0.0, 0.5, 0.5)
-    assert wrong["diff_ci_low"] == 0.0 and wrong["diff_ci_high"] == 1.0
-    assert (rows["hit@1"]["ours"], rows["hit@1"]["official"]) == (1.0, 0.5)
-    assert rows["regret"]["official"] == 1.0 and np.isnan(rows["regret"]["diff"])

@@ -14,7 +14,7 @@ from arcbench import layout
 from arcbench.infra.config import load_yaml
 from arcbench.models.backbones import swap_backbones
 from arcbench.probe.table import REPAIR, repair_rows
-from arcbench.report import rows, swap_rows
+from arcbench.report import rows, stats_rows, swap_rows
 from arcbench.report.writers import table_bytes, to_csv
 
 pytestmark = pytest.mark.smoke
@@ -176,7 +176,7 @@ def test_data_stats_table_is_its_row_builder(smoke: Workflow, monkeypatch) -> No
         set(config["scales"]["smoke"]["datasets"]) & {"pusht", "metaworld", "pointmaze", "wall"}
     )
     files = {env: layout.path("dataset_stats", env=env) for env in envs}
-    table = rows.data_stats_comparison(files, config["official"])
-    assert table_bytes(table, rows.DATA_STATS_COMPARISON) == _table("data_stats_comparison")
+    table = stats_rows.data_stats_comparison(files, config["official"])
+    assert table_bytes(table, stats_rows.DATA_STATS_COMPARISON) == _table("data_stats_comparison")
     dims = {"pusht": 2 + 4, "metaworld": 4 + 4, "pointmaze": 2 + 4, "wall": 2 + 2}
     assert len(table) == sum(dims[env] for env in envs)

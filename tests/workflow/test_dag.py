@@ -320,7 +320,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/envs/wall.py": {
             "candidate_pool": n_pools["wall"],
             "candidate_costs": n_pools["wall"],
-            **one("official_costs", "cost_definition_sensitivity"),
+            **one("official_costs", "cost_definition_sensitivity", "data_stats_comparison"),
             "probe_features": n_pools["wall"],
             "leakage_audit": 4,  # local/wall, lewm/wall, probe/wall, masking/wall
             **one("dataset", "train_encoder", "train_predictor", "reproducibility"),
@@ -336,6 +336,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         },
         "src/arcbench/formats/arrays.py": {  # the datasets', probe features' and episodes' npz
             "dataset": 4,
+            "data_stats_comparison": 1,
             "lewm_dataset": 4,
             **models,
             "train_lewm": lewm_scores,
@@ -349,6 +350,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via the job
             "dataset": 4,
+            "data_stats_comparison": 1,
             "lewm_dataset": 4,
             "train_lewm": lewm_scores,
             **development,

@@ -24,7 +24,10 @@ pytestmark = pytest.mark.smoke
 
 TARGET = "results/tables/official_audits.csv"
 CHAIN = (  # Push-T's part of Table 2, from the candidate pool on
-    "results/candidates/pusht/test",
+    *(
+        f"results/candidates/pusht/test/{name}.parquet"
+        for name in ("anchors", "candidates", "costs")
+    ),
     "results/scores/pusht/test/local",
     "results/audits/leakage/local/pusht.json",
     "results/tables/official_audits.csv",

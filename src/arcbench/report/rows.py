@@ -8,16 +8,13 @@ its typeset form, so the workflow's scripts are one call each and every row is u
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from arcbench.audit import cost_definitions, metrics, stats
+from arcbench.audit import cost_sensitivity, metrics, stats
 from arcbench.audit.summaries import model_label, regret_cell, summarise_entry
 from arcbench.formats import tables
-from arcbench.models.official import stats_comparison
 from arcbench.report.writers import TexSpec
 
 Entry = dict[str, Any]
@@ -202,7 +199,7 @@ def cost_definition_sensitivity(entries: list[Entry], settings: dict[str, Any]) 
     for entry in entries:
         scores = tables.read("scores", entry["scores"])
         official = tables.read("official_costs", entry["official_costs"])
-        for row in cost_definitions.sensitivity(
+        for row in cost_sensitivity.sensitivity(
             scores, tables.read("costs", entry["costs"]), official, settings
         ):
             rows.append({"env": entry["env"], "model": model_label(scores), **row})
@@ -238,32 +235,4 @@ COST_DEFINITION_SENSITIVITY = TexSpec(
         "official_cell": _interval(row, "official"),
         "diff_cell": _interval(row, "diff"),
     },
-)
-
-
-def data_stats_comparison(stats_files: dict[str, str], official: dict[str, Any]) -> Rows:
-    """Per released env with a dataset: `arcbench.models.official.stats_comparison` of its
-    `stats.json` against the configured DATA_STATS."""
-    rows = []
-    for env, stats_file in stats_files.items():
-        ours = json.loads(Path(stats_file).read_text())
-        rows += stats_comparison(ours, official, env)
-    return rows
-
-
-DATA_STATS_COMPARISON = TexSpec(
-    [
-        ("env", "Environment"),
-        ("quantity", "Quantity"),
-        ("dim", "Dim"),
-        ("ours_mean", "Ours: mean"),
-        ("ours_std", "Ours: std"),
-        ("official_mean", "Released: mean"),
-        ("official_std", "Released: std"),
-        ("mean_offset_in_official_std", "Mean offset (released stds)"),
-        ("std_ratio", "Std ratio"),
-    ],
-    "Our offline datasets' action (per env action) and proprio statistics beside the released "
-    "normalisation statistics (DATA_STATS of facebookresearch/jepa-wms). The collection "
-    "policies differ by design; a released model normalises our inputs with its own statistics.",
 )
