@@ -94,6 +94,7 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "figure_png": ("figure", "results/figures/{figure}.png"),
     # the HTML report's result pages (a table's rows or a figure, caption, provenance)
     "report_page": ("report", "results/report/pages/{page}.html"),
+    "summary": ("report", "results/summary.md"),
 }
 
 # A figure is drawn from the table of its name, unless named here (Figure 6 from Table 7).

@@ -393,6 +393,8 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     for module, expected in cases.items():
         redrawn = sum(table_of(name) in expected for name in FIGURES)  # reruns with its table
         expected = {**expected, "figure": redrawn} if redrawn else expected
+        if "paper_comparison" in expected:  # results/summary.md is written from it
+            expected = {**expected, "summary": 1}
         assert reruns_after_edit(smoke, module) == expected, module
     assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
 

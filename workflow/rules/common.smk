@@ -2,6 +2,8 @@
 # read), the names every stage shares, code fingerprints and wildcard constraints. Each stage's
 # input helpers live beside its rules; target lists are in targets.smk.
 import dataclasses
+import hashlib
+import json
 import re
 from argparse import Namespace
 from pathlib import Path
@@ -79,6 +81,13 @@ except ConfigError as err:
 P = layout.PATHS  # every results path template (arcbench.layout)
 path = layout.path
 SCALE = config["scale"]
+# The resolved config's SHA-256 (results/summary.md's stamp), without `store`: where artifacts
+# are kept is not what they are.
+CONFIG_SHA256 = hashlib.sha256(
+    json.dumps(
+        {k: v for k, v in config.items() if k != "store"}, sort_keys=True, default=str
+    ).encode()
+).hexdigest()
 MODEL = "local" if config["models"] == "local" else "official"
 # The models the closed-loop studies and the diagnosis run: the configured local families (the
 # stand-in `local`, the end-to-end JEPA `lewm`), or the released models.

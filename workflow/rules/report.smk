@@ -20,3 +20,24 @@ rule report_pages:
         pages=report_pages,
     script:
         "../scripts/report_pages.py"
+
+
+# results/summary.md: every paper table with ours beside the paper's, stamped with the scale,
+# the resolved config's hash and each table's code fingerprint (no timings: a DAG artifact).
+rule summary:
+    input:
+        unpack(comparison_tables),
+        comparison=path("table_csv", table="paper_comparison"),
+    output:
+        path("summary"),
+    log:
+        "logs/summary/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("summary.py"),
+        scale=SCALE,
+        config_sha256=CONFIG_SHA256,
+        tables=comparison_tables(),
+    script:
+        "../scripts/summary.py"

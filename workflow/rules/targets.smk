@@ -94,6 +94,7 @@ def all_targets():
         + table_outputs("repair")
         + [path("selection_audit"), path("reruns")]
         + table_outputs("topology_stress", "cem_budget", "paper_comparison")
+        + [path("summary")]
         + table_outputs(
             "masking", "replan_k", "mirage_enrichment", "planning_diagnosis"
         )
