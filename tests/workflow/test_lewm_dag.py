@@ -87,7 +87,7 @@ def test_an_edit_to_the_family_reruns_its_chain_and_no_stand_in_job(smoke: Workf
             for name in (
                 "lewm_audits", "lewm_development_table", "masking", "replan_k",
                 "mirage_enrichment", "planning_diagnosis_table", "leakage_audit_all",
-                "paper_comparison", "figure", "closed_loop_gap",
+                "paper_comparison", "summary", "figure", "closed_loop_gap",
             )
         },
     }  # fmt: skip
