@@ -58,7 +58,7 @@ SMOKE_DIR ?= .smoke
 smoke: sysdeps $(STAMP) ## every table and figure at smoke scale, in .smoke/ (SMOKE_DIR=...)
 	mkdir -p $(SMOKE_DIR)
 	printf 'scale: smoke\nstore: %s/.arcbench/store\n' "$(abspath $(SMOKE_DIR))" > $(SMOKE_DIR)/overlay.yaml
-	$(BIN)/snakemake --cores all -s $(CURDIR)/Snakefile --directory $(abspath $(SMOKE_DIR)) --configfile $(abspath $(SMOKE_DIR))/overlay.yaml all
+	$(BIN)/snakemake --cores all -s $(CURDIR)/Snakefile --directory $(abspath $(SMOKE_DIR)) --configfile $(abspath $(SMOKE_DIR))/overlay.yaml -- all
 	@echo "smoke results: $(abspath $(SMOKE_DIR))/results"
 
 # The HTML report of the configured run: every table and figure with caption and lineage,
