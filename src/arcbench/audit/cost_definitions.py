@@ -59,15 +59,12 @@ def official_costs(env: str, anchors: pa.Table, costs: pa.Table, tau: float) -> 
     rows = tables.anchor_rows(anchors, costs)
     goal = tables.list_column(anchors, "goal")[rows]
     cost = OFFICIAL_COSTS[env](tables.list_column(costs, "terminal"), goal)
-    high, low = np.full(anchors.num_rows, -np.inf), np.full(anchors.num_rows, np.inf)
-    np.maximum.at(high, rows, cost)
-    np.minimum.at(low, rows, cost)
     return tables.to_bytes(
         "official_costs",
         {
             "anchor_id": costs.column("anchor_id").to_numpy(),
             "cand_id": costs.column("cand_id").to_numpy(),
             "official_cost": cost,
-            "useful": (high - low)[rows] > tau,
+            "useful": tables.spread_exceeds(rows, anchors.num_rows, cost, tau),
         },
     )

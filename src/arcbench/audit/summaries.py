@@ -75,11 +75,14 @@ def model_label(scores: pa.Table) -> str:
     )
 
 
+def interval_cell(mean: float, low: float, high: float) -> str:
+    """`mean [lo, hi]`, as the paper's tables print an estimate with its interval."""
+    return f"{mean:.3f} [{low:.3f}, {high:.3f}]"
+
+
 def regret_cell(row: dict[str, Any]) -> str:
-    """`mean [lo, hi]` of a summary row, as the paper's tables print it."""
-    return (
-        f"{row['mean_top1_regret']:.3f} [{row['regret_ci_low']:.3f}, {row['regret_ci_high']:.3f}]"
-    )
+    """The mean top-1 regret of a summary row with its CI (`interval_cell`)."""
+    return interval_cell(row["mean_top1_regret"], row["regret_ci_low"], row["regret_ci_high"])
 
 
 def user_scores(path: str, costs: pa.Table) -> tuple[pa.Table, pa.Table]:

@@ -283,6 +283,15 @@ def anchor_rows(anchors: pa.Table, table: pa.Table) -> np.ndarray:
     return rows.astype(np.int64)
 
 
+def spread_exceeds(rows: np.ndarray, n_anchors: int, cost: np.ndarray, tau: float) -> np.ndarray:
+    """Per row: whether its anchor's costs spread (max - min over the anchor's rows) by more than
+    `tau` - the `useful` flag of a costs table. `rows` are the rows' anchor rows (`anchor_rows`)."""
+    high, low = np.full(n_anchors, -np.inf), np.full(n_anchors, np.inf)
+    np.maximum.at(high, rows, cost)
+    np.minimum.at(low, rows, cost)
+    return (high - low)[rows] > tau
+
+
 def list_column(table: pa.Table, name: str) -> np.ndarray:
     """A list<float64> column of equal-length rows as a 2-D array [rows, length]."""
     col = table.column(name).combine_chunks()

@@ -61,10 +61,7 @@ def execute_pool(
             terminal[idx], cost[idx], success[idx] = t, c, ok
             if progress is not None:
                 progress(len(idx))
-    high, low = np.full(len(starts), -np.inf), np.full(len(starts), np.inf)
-    np.maximum.at(high, rows, cost)  # per anchor row: `rows` already groups the candidates
-    np.minimum.at(low, rows, cost)
-    useful = (high - low)[rows] > tau  # an anchor is useful when its costs spread past tau
+    useful = tables.spread_exceeds(rows, len(starts), cost, tau)
     return tables.to_bytes(
         "costs",
         {

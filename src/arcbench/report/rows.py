@@ -13,7 +13,7 @@ from typing import Any
 import pandas as pd
 
 from arcbench.audit import cost_sensitivity, metrics, stats
-from arcbench.audit.summaries import model_label, regret_cell, summarise_entry
+from arcbench.audit.summaries import interval_cell, model_label, regret_cell, summarise_entry
 from arcbench.formats import tables
 from arcbench.report.writers import TexSpec
 
@@ -211,7 +211,7 @@ def _interval(row: dict[str, Any], key: str) -> str:
     difference is not defined (regret is in each cost's own units)."""
     if pd.isna(row[key]):
         return "--"
-    return f"{row[key]:.3f} [{row[f'{key}_ci_low']:.3f}, {row[f'{key}_ci_high']:.3f}]"
+    return interval_cell(row[key], row[f"{key}_ci_low"], row[f"{key}_ci_high"])
 
 
 COST_DEFINITION_SENSITIVITY = TexSpec(
