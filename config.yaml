@@ -81,7 +81,7 @@ local_models:
 # on training loss, held-out prediction error and k=1 success on the development episodes
 # (`dev`, seeds disjoint from every pool and closed-loop seed), never on a reported table.
 lewm:
-  arch: {channels: [16, 32, 64, 64], hidden: 256, latent: 32, pred_hidden: 256, pred_depth: 3}
+  arch: {channels: [16, 32, 64, 64], hidden: 256, latent: 32, pred_hidden: 256, pred_depth: 3, history: 1}
   batch: 64
   lr: 0.001
   rollout_steps: 3 # the predictor unrolled on its own outputs for this many chunks in training
@@ -92,7 +92,7 @@ lewm:
 scoring:
   envs: [pusht, metaworld, pointmaze, wall]
   splits: [test]
-  scorers: [official_l2, l1, repr_sim]
+  scorers: [official_l2, l1, repr_sim, visual_l2] # visual_l2: official_l2 at alpha 0
   batch: 32 # candidates per unroll: measured fastest on 2 cores (the intermediates stay in cache)
   alpha: 0.1 # proprio weight of the objectives, as every released sim config
   ctxt_window: 2

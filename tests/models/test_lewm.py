@@ -10,7 +10,14 @@ import pytest
 import torch
 
 from arcbench.models.checkpoint import CheckpointError, load_file, save_bytes
-from arcbench.models.lewm import Encoder, LeWMConfig, Predictor, Projector, checkpoint_parts
+from arcbench.models.lewm import (
+    Encoder,
+    LeWMConfig,
+    Past,
+    Predictor,
+    Projector,
+    checkpoint_parts,
+)
 from arcbench.models.plugins import PlanningWorldModel
 from arcbench.models.world_model import load_world_model
 
@@ -82,3 +89,49 @@ def test_an_encoder_file_without_its_projector_is_refused(tmp_path: Path) -> Non
     enc.write_bytes(save_bytes({"encoder": parts["encoder"]}))
     with pytest.raises(CheckpointError, match="needs top-level 'projector'"):
         load_world_model(enc, pred, {})
+
+
+HISTORY = LeWMConfig(**{**CONFIG.as_dict(), "channels": CONFIG.channels, "history": 3})
+
+
+def test_history_pads_a_missing_past_with_invalid_slots(tmp_path: Path) -> None:
+    model = load_world_model(*write_model(tmp_path, HISTORY), {})
+    assert model.history == 3
+    rng = np.random.default_rng(2)
+    images = rng.integers(0, 255, (2, 16, 16, 3), dtype=np.uint8)
+    proprio = rng.normal(size=(2, 4))
+    ctx_v, ctx_p = model.encode(images[:1]), model.proprio_features(proprio[:1])
+    actions = torch.from_numpy(rng.normal(size=(4, 5, 10)).astype(np.float32))
+    ctx_v, ctx_p = ctx_v.expand(5, -1, -1), ctx_p.expand(5, -1, -1)
+
+    empty = Past.empty(HISTORY, 1)
+    assert empty.valid.tolist() == [[0.0, 0.0]] and not empty.z.any()
+    no_past = model.final_latents(ctx_v, ctx_p, actions)
+    padded = model.final_latents(ctx_v, ctx_p, actions, empty)
+    assert torch.equal(no_past[0], padded[0])  # no past is all-invalid slots
+    # one executed chunk fills the newest slot only
+    chunk = rng.normal(size=(1, 5, 2))
+    one = model.past_context(images[1:], proprio[1:], chunk)
+    assert one.valid.tolist() == [[0.0, 1.0]]
+    assert torch.equal(one.z[0, 1], model.encode(images[1:])[0, 0])
+    assert torch.equal(one.a[0, 1], model.model_actions(chunk.reshape(1, 5, 2))[0, 0])
+    with_past = model.final_latents(ctx_v, ctx_p, actions, one)
+    assert not torch.equal(with_past[0], no_past[0])  # the model reads it
+    # an invalid slot's contents never reach the prediction
+    junk = Past(one.z.clone(), one.p.clone(), one.a.clone(), one.valid)
+    junk.z[0, 0], junk.a[0, 0] = 7.0, -3.0
+    assert torch.equal(model.final_latents(ctx_v, ctx_p, actions, junk)[0], with_past[0])
+    three = (np.concatenate([images, images[:1]]), proprio[[0, 1, 0]], chunk.repeat(3, 0))
+    with pytest.raises(ValueError, match=r"3 frames, .* at most 2 slots"):
+        model.past_context(*three)
+
+
+def test_history_one_is_the_history_free_network() -> None:
+    widths = [Predictor(c).net[0].in_features for c in (CONFIG, HISTORY)]
+    slot = 8 + 4 + 10  # latent, proprio, action
+    assert widths == [slot, slot + 2 * (slot + 1)]  # two past slots, each with its flag
+    assert (
+        "history" in CONFIG.as_dict()
+        and LeWMConfig.from_dict({k: v for k, v in CONFIG.as_dict().items() if k != "history"})
+        == CONFIG
+    )  # checkpoints written before history load as history 1

@@ -12,7 +12,7 @@ import torch
 
 from arcbench.infra.resume import Resume
 from arcbench.models.checkpoint import save_bytes
-from arcbench.models.lewm_training import LeWMSettings, train_lewm
+from arcbench.models.lewm_training import LeWMSettings, train_lewm, window_frames
 
 ARCH = {"channels": [4, 8], "hidden": 16, "latent": 8, "pred_hidden": 16, "pred_depth": 2}
 STATS = {
@@ -102,3 +102,20 @@ def test_sigreg_prevents_the_collapse_the_prediction_loss_alone_finds() -> None:
     without = train_lewm(_data(), STATS, _settings(**steps, sigreg_weight=0.0))
     assert _spread(with_reg[0]) > 0.2
     assert _spread(without[0]) < 0.1 * _spread(with_reg[0])
+
+
+def test_history_windows_pad_the_trajectory_start_and_the_drawn_missing_past() -> None:
+    frames, valid = window_frames(np.array([0, 1, 4]), 2, 1, keep=np.array([2, 2, 1]))
+    assert frames.tolist() == [[0, 0, 0, 1], [0, 0, 1, 2], [2, 3, 4, 5]]
+    # start 0 has no past, start 1 one frame before it, start 4 keeps only its newest slot
+    assert valid.tolist() == [[False, False], [False, True], [False, True]]
+    no_history, flags = window_frames(np.array([3]), 0, 2)
+    assert no_history.tolist() == [[3, 4, 5]] and flags is None
+
+
+def test_history_training_is_deterministic_and_reads_its_past() -> None:
+    settings = _settings(arch={**ARCH, "history": 3})
+    first, second = (train_lewm(_data(), STATS, settings) for _ in range(2))
+    assert save_bytes(first[1]) == save_bytes(second[1]) and first[2] == second[2]
+    assert first[1]["arch"]["history"] == 3
+    assert first[1]["predictor"]["net.0.weight"].shape[1] == 3 * (8 + 2 + 10) + 2

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import torch
 
-from arcbench.models.objectives import l1, official_l2, repr_sim
+from arcbench.models.objectives import l1, official_l2, repr_sim, visual_l2
 
 
 def test_official_l2_is_a_mean_of_squares_plus_alpha_proprio() -> None:
@@ -17,6 +17,8 @@ def test_official_l2_is_a_mean_of_squares_plus_alpha_proprio() -> None:
     torch.testing.assert_close(
         l1(pred_v, pred_p, goal_v, goal_p, 0.1), torch.tensor([1.5 + 0.1 * 1.0])
     )
+    # the visual-only row ignores the proprio error and the alpha it is handed
+    torch.testing.assert_close(visual_l2(pred_v, pred_p, goal_v, goal_p, 0.1), torch.tensor([3.0]))
 
 
 def test_repr_sim_prefers_aligned_latents() -> None:

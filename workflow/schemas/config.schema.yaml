@@ -415,6 +415,11 @@ properties:
             description: hidden layers of the predictor MLP
             type: integer
             minimum: 1
+          history:
+            description: chunks the predictor reads - the current one and history - 1 executed
+              before it, padded with invalid slots where there are fewer (1 = none)
+            type: integer
+            minimum: 1
       batch:
         description: windows per optimiser step
         type: integer
@@ -537,7 +542,7 @@ properties:
       scorers:
         description: the latent objectives written per score job
         type: array
-        items: {enum: [official_l2, l1, repr_sim]}
+        items: {enum: [official_l2, l1, repr_sim, visual_l2]}
         uniqueItems: true
         minItems: 1
       batch:
@@ -768,7 +773,7 @@ properties:
         uniqueItems: true
       objective:
         description: the planning objective
-        enum: [official_l2, l1, repr_sim]
+        enum: [official_l2, l1, repr_sim, visual_l2]
       diagnosis_envs:
         description: envs of the planning diagnosis
         type: array

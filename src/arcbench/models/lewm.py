@@ -9,9 +9,13 @@ the case of having no pretrained encoder: ours offline.
 One global latent per frame (LeWM's CLS token; here a strided CNN, cheaper than a ViT on 64-px
 frames on a CPU) goes through an MLP projector with BatchNorm1d, the space SIGReg shapes and the
 planner compares. The predictor is an action-conditioned MLP on the current latent and the
-normalised proprio (history 1 with proprio: a fixed-candidate anchor has no past, and proprio
-carries the velocity a single frame cannot), predicting the next latent and proprio as residuals;
-it is unrolled autoregressively over the plan's chunks.
+normalised proprio (proprio carries the velocity a single frame cannot), predicting the next
+latent and proprio as residuals; it is unrolled autoregressively over the plan's chunks. With
+`history` H > 1 it also reads the H - 1 chunks before the current one (each chunk's start latent,
+proprio and executed model action) with a valid flag per slot: a fixed-candidate anchor and an
+episode's first plan have no past, and their slots are zeros flagged invalid (`Past.empty`);
+training draws how many past slots are valid, so the model learns both cases. At H = 1 the
+network, its inputs and its training draws are those of the history-free model.
 
 As a world model it satisfies `PlanningWorldModel` with one token (N = 1): `encode` gives
 [B, 1, D], `proprio_features` the normalised proprio [B, 1, P], so the planning objectives
@@ -52,6 +56,7 @@ class LeWMConfig:
     latent: int  # the projector's output: what SIGReg shapes and the planner compares
     pred_hidden: int
     pred_depth: int  # linear layers of the predictor MLP
+    history: int = 1  # chunks the predictor reads: the current one and history - 1 before it
     family: str = field(default=FAMILY)
 
     @classmethod
@@ -105,35 +110,85 @@ class Projector(nn.Module):
         return self.net(features)
 
 
+@dataclass(frozen=True)
+class Past:
+    """The predictor's past slots, oldest first: latents [B, H-1, D], proprio [B, H-1, P], the
+    model action executed from each [B, H-1, A] and whether the slot holds a real chunk [B, H-1]
+    (invalid slots are zeros)."""
+
+    z: torch.Tensor
+    p: torch.Tensor
+    a: torch.Tensor
+    valid: torch.Tensor
+
+    @classmethod
+    def empty(cls, config: LeWMConfig, batch: int, device: str = "cpu") -> Past:
+        """No past at all (a fixed-candidate anchor, an episode's first plan)."""
+        slots = config.history - 1
+
+        def zeros(width: int) -> torch.Tensor:
+            return torch.zeros(batch, slots, width, device=device)
+
+        valid = torch.zeros(batch, slots, device=device)
+        return cls(zeros(config.latent), zeros(config.proprio_dim), zeros(config.action_dim), valid)
+
+    def expand(self, batch: int) -> Past:
+        """One context's past for `batch` samples."""
+        return Past(*(t.expand(batch, *t.shape[1:]) for t in (self.z, self.p, self.a, self.valid)))
+
+    def features(self) -> torch.Tensor:
+        """[B, (H-1) x (D + P + A + 1)]: each slot masked by its flag, then the flag."""
+        slots = torch.cat([self.z, self.p, self.a], dim=-1) * self.valid[..., None]
+        return torch.cat([slots, self.valid[..., None]], dim=-1).flatten(1)
+
+    def shifted(self, z: torch.Tensor, p: torch.Tensor, a: torch.Tensor) -> Past:
+        """The past one chunk later: the oldest slot dropped, (z, p, a) appended as valid."""
+        one = torch.ones_like(self.valid[:, :1])
+        return Past(
+            torch.cat([self.z[:, 1:], z[:, None]], 1),
+            torch.cat([self.p[:, 1:], p[:, None]], 1),
+            torch.cat([self.a[:, 1:], a[:, None]], 1),
+            torch.cat([self.valid[:, 1:], one], 1),
+        )
+
+
 class Predictor(nn.Module):
-    """(latent, proprio, model action) -> the next (latent, proprio), as residuals."""
+    """(past slots, latent, proprio, model action) -> the next (latent, proprio), as residuals."""
 
     def __init__(self, config: LeWMConfig) -> None:
         super().__init__()
         width = config.latent + config.proprio_dim
         layers: list[nn.Module] = []
         inputs = width + config.action_dim
+        inputs += (config.history - 1) * (inputs + 1)
         for _ in range(config.pred_depth - 1):
             layers += [nn.Linear(inputs, config.pred_hidden), nn.GELU()]
             inputs = config.pred_hidden
         layers.append(nn.Linear(inputs, width))
         self.net = nn.Sequential(*layers)
+        self.config = config
         self.latent = config.latent
 
     def forward(
-        self, z: torch.Tensor, p: torch.Tensor, a: torch.Tensor
+        self, z: torch.Tensor, p: torch.Tensor, a: torch.Tensor, past: Past | None = None
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        delta = self.net(torch.cat([z, p, a], dim=-1))
+        parts = [z, p, a] if past is None else [past.features(), z, p, a]
+        delta = self.net(torch.cat(parts, dim=-1))
         return z + delta[..., : self.latent], p + delta[..., self.latent :]
 
     def unroll(
-        self, z: torch.Tensor, p: torch.Tensor, actions: torch.Tensor
+        self, z: torch.Tensor, p: torch.Tensor, actions: torch.Tensor, past: Past | None = None
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """From z [B, D], p [B, P] through model actions [H, B, A]: every step's prediction,
-        [H, B, D] and [H, B, P]."""
+        """From z [B, D], p [B, P] through model actions [H, B, A], the past sliding along the
+        unroll (no past: every slot invalid): every step's prediction, [H, B, D] and [H, B, P]."""
+        if self.config.history > 1 and past is None:
+            past = Past.empty(self.config, z.shape[0], str(z.device))
         out_z, out_p = [], []
         for a in actions:
-            z, p = self(z, p, a)
+            z_next, p_next = self(z, p, a, past)
+            if past is not None:
+                past = past.shifted(z, p, a)
+            z, p = z_next, p_next
             out_z.append(z)
             out_p.append(p)
         return torch.stack(out_z), torch.stack(out_p)
@@ -161,6 +216,32 @@ class LeWorldModel:
         return self.config.image_size
 
     @property
+    def history(self) -> int:
+        """Chunks the predictor reads (1: the current observation only)."""
+        return self.config.history
+
+    @torch.inference_mode()
+    def past_context(self, images: np.ndarray, proprio: np.ndarray, actions: np.ndarray) -> Past:
+        """An episode's executed past, oldest first - the start frame [C, H, W, 3] and raw
+        proprio [C, p] of each of its last C <= history - 1 chunks and the env actions executed
+        in each [C, frameskip, a] - as one context's past slots, the missing ones invalid."""
+        config, n = self.config, len(images)
+        past = Past.empty(config, 1, self.device)
+        if n == 0 or config.history == 1:
+            return past
+        if n > config.history - 1 or len(proprio) != n or len(actions) != n:
+            raise ValueError(
+                f"lewm past: {n} frames, {len(proprio)} proprio, {len(actions)} chunks for "
+                f"at most {config.history - 1} slots"
+            )
+        fill = slice(config.history - 1 - n, None)
+        past.z[0, fill] = self.encode(images)[:, 0]
+        past.p[0, fill] = self.proprio_features(proprio)[:, 0]
+        past.a[0, fill] = self.model_actions(actions.reshape(1, -1, actions.shape[-1]))[:, 0]
+        past.valid[0, fill] = 1.0
+        return past
+
+    @property
     def normalisation(self) -> Normalisation:
         """The model-action units it was trained in (its dataset's statistics)."""
         return self._norm
@@ -186,11 +267,18 @@ class LeWorldModel:
 
     @torch.inference_mode()
     def final_latents(
-        self, ctx_v: torch.Tensor, ctx_p: torch.Tensor, actions: torch.Tensor
+        self,
+        ctx_v: torch.Tensor,
+        ctx_p: torch.Tensor,
+        actions: torch.Tensor,
+        past: Past | None = None,
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """Context [B, 1, *], model actions [H, B, A] -> the latent and proprio predicted
-        after the last action, [B, 1, *] each."""
-        z, p = self.predictor.unroll(ctx_v[:, 0], ctx_p[:, 0], actions.to(ctx_v.dtype))
+        """Context [B, 1, *], model actions [H, B, A] (and the context's past, one per batch
+        row or one for all; none: no past) -> the latent and proprio predicted after the last
+        action, [B, 1, *] each."""
+        if past is not None:
+            past = past.expand(ctx_v.shape[0])
+        z, p = self.predictor.unroll(ctx_v[:, 0], ctx_p[:, 0], actions.to(ctx_v.dtype), past)
         return z[-1][:, None], p[-1][:, None]
 
 

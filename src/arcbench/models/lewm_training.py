@@ -36,6 +36,7 @@ from arcbench.infra.resume import Resume
 from arcbench.models.lewm import (
     Encoder,
     LeWMConfig,
+    Past,
     Predictor,
     Projector,
     checkpoint_parts,
@@ -83,14 +84,39 @@ def _embed(encoder: Encoder, projector: Projector, images: torch.Tensor) -> torc
 
 
 def window_loss(
-    predictor: Predictor, z: torch.Tensor, p: torch.Tensor, a: torch.Tensor
+    predictor: Predictor,
+    z: torch.Tensor,
+    p: torch.Tensor,
+    a: torch.Tensor,
+    valid: torch.Tensor | None = None,
 ) -> torch.Tensor:
-    """The prediction loss of windows: z [B, R+1, D], p [B, R+1, P], a [B, R, A], unrolled from
-    frame 0, mean squared error of latent and proprio at each of the R steps."""
-    pred_z, pred_p = predictor.unroll(z[:, 0], p[:, 0], a.transpose(0, 1))
-    return F.mse_loss(pred_z, z[:, 1:].transpose(0, 1)) + F.mse_loss(
-        pred_p, p[:, 1:].transpose(0, 1)
+    """The prediction loss of windows: z [B, S+R+1, D], p [B, S+R+1, P], a [B, S+R, A], the
+    first S = history - 1 frames the past (`valid` [B, S] says which are real), unrolled from
+    frame S: mean squared error of latent and proprio at each of the R steps."""
+    slots = 0 if valid is None else valid.shape[1]
+    past = None
+    if valid is not None:
+        past = Past(z[:, :slots], p[:, :slots], a[:, :slots], valid)
+    pred_z, pred_p = predictor.unroll(z[:, slots], p[:, slots], a[:, slots:].transpose(0, 1), past)
+    return F.mse_loss(pred_z, z[:, slots + 1 :].transpose(0, 1)) + F.mse_loss(
+        pred_p, p[:, slots + 1 :].transpose(0, 1)
     )
+
+
+def window_frames(
+    starts: np.ndarray, slots: int, span: int, keep: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Frame indices [B, slots + span + 1] of windows starting at `starts` [B] with `slots`
+    past frames before them (clipped at the trajectory's first frame), and which past slots are
+    valid [B, slots]: inside the trajectory and, where `keep` [B] is given, among the `keep`
+    most recent (training's draw of how much past a sample has). No slots: no flags."""
+    frames = starts[:, None] + np.arange(-slots, span + 1)[None]
+    if not slots:
+        return frames, None
+    valid = frames[:, :slots] >= 0
+    if keep is not None:
+        valid &= np.arange(slots)[None] >= slots - keep[:, None]
+    return np.maximum(frames, 0), valid
 
 
 def _batch_loss(
@@ -100,17 +126,22 @@ def _batch_loss(
     settings: LeWMSettings,
     gen: torch.Generator,
 ) -> torch.Tensor:
-    """One step's loss: `batch` windows drawn from `gen`, their frames encoded, the unroll's
-    prediction loss plus the weighted SIGReg of every latent of the batch."""
+    """One step's loss: `batch` windows drawn from `gen` (with history, also how many of each
+    window's past slots are kept), their frames encoded, the unroll's prediction loss plus the
+    weighted SIGReg of every latent of the batch."""
     encoder, projector, predictor = modules
     images, proprio, actions = tensors
     span, device = settings.rollout_steps, settings.device
+    slots = predictor.config.history - 1
     pick = torch.randint(len(windows), (settings.batch,), generator=gen).numpy()
-    traj, start = windows[pick, :1], windows[pick, 1:2] + np.arange(span + 1)[None]
+    keep = torch.randint(slots + 1, (settings.batch,), generator=gen).numpy() if slots else None
+    traj = windows[pick, :1]
+    start, valid = window_frames(windows[pick, 1], slots, span, keep)
     z = _embed(encoder, projector, images[traj, start].to(device))
-    p, a = proprio[traj, start].to(device), actions[traj, start[:, :span]].to(device)
+    p, a = proprio[traj, start].to(device), actions[traj, start[:, :-1]].to(device)
+    flags = None if valid is None else torch.from_numpy(valid).float().to(device)
     reg = sigreg(z.flatten(0, 1), settings.projections, gen, settings.knots)
-    return window_loss(predictor, z, p, a) + settings.sigreg_weight * reg
+    return window_loss(predictor, z, p, a, flags) + settings.sigreg_weight * reg
 
 
 def _lr(base: float, step: int, total: int) -> float:
@@ -142,11 +173,20 @@ def prediction_errors(
     )
     p = torch.from_numpy(proprio).to(device)
     a = torch.from_numpy(actions).to(device)
-    starts = range(frames - rollout_steps)
-    zw = torch.cat([z[:, s : s + rollout_steps + 1] for s in starts])
-    pw = torch.cat([p[:, s : s + rollout_steps + 1] for s in starts])
-    aw = torch.cat([a[:, s : s + rollout_steps] for s in starts])
-    pred_z, pred_p = predictor.unroll(zw[:, 0], pw[:, 0], aw.transpose(0, 1))
+    slots = predictor.config.history - 1
+    # windows start-major (every trajectory's window at start 0, then at 1, ...)
+    index, valid = window_frames(np.arange(frames - rollout_steps), slots, rollout_steps)
+
+    def windows(x: torch.Tensor, cols: np.ndarray) -> torch.Tensor:
+        return x[:, cols].transpose(0, 1).flatten(0, 1)
+
+    zw, pw, aw = windows(z, index), windows(p, index), windows(a, index[:, :-1])
+    past = None
+    if valid is not None:
+        flags = torch.from_numpy(valid).float().to(device).repeat_interleave(n, 0)
+        past = Past(zw[:, :slots], pw[:, :slots], aw[:, :slots], flags)
+    zw, pw, aw = zw[:, slots:], pw[:, slots:], aw[:, slots:]
+    pred_z, pred_p = predictor.unroll(zw[:, 0], pw[:, 0], aw.transpose(0, 1), past)
     target_z = zw[:, 1:].transpose(0, 1)
     variance = z.flatten(0, 1).var(0).mean()
     return {

@@ -4,7 +4,9 @@
 elements plus alpha (0.1 in every released sim config) times the mean squared error over the
 per-patch proprio features, taken at the final predicted step only. It is an MSE, not the L2
 norm the README's formula suggests. `l1` is the same with absolute errors; `repr_sim` is minus the
-cosine similarity of the flattened tensors (visual, plus alpha times proprio).
+cosine similarity of the flattened tensors (visual, plus alpha times proprio). `visual_l2` is
+`official_l2` at alpha 0: the visual-only objective, so a table can show what the proprio term
+contributes without a second config.
 Lower is preferred for every objective.
 """
 
@@ -56,4 +58,20 @@ def repr_sim(
     return -(cos_v + alpha * cos_p)
 
 
-OBJECTIVES: dict[str, Objective] = {"official_l2": official_l2, "l1": l1, "repr_sim": repr_sim}
+def visual_l2(
+    pred_v: torch.Tensor,
+    pred_p: torch.Tensor,
+    goal_v: torch.Tensor,
+    goal_p: torch.Tensor,
+    alpha: float,
+) -> torch.Tensor:
+    """`official_l2` with the proprio term dropped, whatever the configured alpha."""
+    return official_l2(pred_v, pred_p, goal_v, goal_p, 0.0)
+
+
+OBJECTIVES: dict[str, Objective] = {
+    "official_l2": official_l2,
+    "l1": l1,
+    "repr_sim": repr_sim,
+    "visual_l2": visual_l2,
+}

@@ -39,6 +39,7 @@ SCORERS = {
         Scorer("official_l2", "deployable", objective="official_l2"),
         Scorer("l1", "deployable", objective="l1"),
         Scorer("repr_sim", "deployable", objective="repr_sim"),
+        Scorer("visual_l2", "deployable", objective="visual_l2"),
         # the second-stage scorers of the localizability probe (arcbench.probe.models): deployable,
         # they see actions, context and the frozen model's latents only
         Scorer("probe", "deployable"),

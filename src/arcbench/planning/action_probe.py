@@ -26,7 +26,7 @@ from arcbench.envs.base import Env
 from arcbench.formats import arrays, tables
 from arcbench.infra.errors import ArcbenchError
 from arcbench.models.normalisation import Normalisation
-from arcbench.planning.episodes import executed_actions
+from arcbench.planning.episodes import EpisodePast, executed_actions
 from arcbench.probe.models import fit_estimator
 
 POSITION = slice(0, 2)  # the planar position in the state of the probed envs
@@ -110,7 +110,8 @@ class ProbeCost:
         self.goal = np.asarray(goal, dtype=np.float64)[POSITION]
         self.position = self.goal
 
-    def observe(self, state: np.ndarray) -> None:
+    def observe(self, state: np.ndarray, past: EpisodePast | None = None) -> None:
+        """The current position; the past does not enter an action-only probe."""
         self.position = np.asarray(state, dtype=np.float64)[POSITION]
 
     def __call__(self, actions: torch.Tensor) -> torch.Tensor:

@@ -7,6 +7,11 @@ the same objectives that score the fixed pools: one code path), keeps the first 
 chunks, denormalises them, splits each into `frameskip` env actions, clips them to the env's
 action box and executes them open-loop. The horizon is L = min(H, chunks left). Success is the
 official criterion at the final state (`Env.success`).
+
+Before each plan the cost observes the current state and the episode's past (`EpisodePast`: the
+start state and executed env actions of every chunk so far), so a model with history (a `lewm`
+with `history` > 1) conditions on what was really executed; a history-free model ignores it, and
+its episodes are what they were before the past was handed over.
 """
 
 from __future__ import annotations
@@ -65,6 +70,34 @@ class Episode:
         )
 
 
+@dataclass(frozen=True)
+class EpisodePast:
+    """What an episode executed before the current plan, oldest first: the state at the start
+    of each chunk [C, S] and the env actions executed in it [C, frameskip, a]; C = 0 at the
+    first plan."""
+
+    states: np.ndarray
+    chunks: np.ndarray
+
+    @classmethod
+    def of(cls, states: list[np.ndarray], actions: list[np.ndarray], frameskip: int) -> EpisodePast:
+        """The past of the loop's executed `states` (one per env step, the start first) and
+        `actions` (one array per plan, [steps, a])."""
+        done = len(states) - 1
+        if not actions:
+            return cls(np.stack(states)[:0], np.zeros((0, frameskip, 0)))
+        executed = np.concatenate(actions)
+        return cls(
+            np.stack(states[0:done:frameskip]),
+            executed.reshape(done // frameskip, frameskip, executed.shape[-1]),
+        )
+
+    def last(self, n: int) -> EpisodePast:
+        """The most recent `n` chunks (all of them where fewer were executed)."""
+        lo = max(0, len(self.states) - n)
+        return EpisodePast(self.states[lo:], self.chunks[lo:])
+
+
 def noise_seed(seed: int, episode: int, plan_index: int) -> int:
     """The seed of one plan's torch.Generator: its own stream per (seed, episode, plan), so a
     rerun of any episode is identical and no two plans share noise."""
@@ -82,26 +115,38 @@ def executed_actions(norm: Normalisation, env: Env, actions: torch.Tensor) -> np
 
 
 class LatentCost:
-    """The planning objective of samples [L, N, A] from one context towards one goal."""
+    """The planning objective of samples [L, N, A] from one context towards one goal. A model
+    with `history` > 1 also gets the context's past: the episode's last history - 1 chunks,
+    encoded once per plan (`past_context`); before any chunk ran, every slot is padding."""
 
     def __init__(self, model: WorldModel, env: Env, goal: np.ndarray, objective: str) -> None:
         self.model, self.env, self.objective = model, env, OBJECTIVES[objective]
+        self.history = int(getattr(model, "history", 1))
         self.goal_v, self.goal_p = self._latents(goal)
         self.ctx_v, self.ctx_p = self.goal_v, self.goal_p
+        self.past: dict[str, object] = {}
 
     def _latents(self, state: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
         image = self.env.render(state[None], self.model.image_size)
         return self.model.encode(image), self.model.proprio_features(self.env.proprio(state[None]))
 
-    def observe(self, state: np.ndarray) -> None:
-        """Re-encode the current observation: every plan starts from a fresh one."""
+    def observe(self, state: np.ndarray, past: EpisodePast | None = None) -> None:
+        """Re-encode the current observation (every plan starts from a fresh one) and, for a
+        model with history, the past it conditions on."""
         self.ctx_v, self.ctx_p = self._latents(state)
+        if self.history > 1:
+            recent = (past or EpisodePast.of([state], [], self.env.frameskip)).last(
+                self.history - 1
+            )
+            images = self.env.render(recent.states, self.model.image_size)
+            proprio = self.env.proprio(recent.states)
+            self.past = {"past": self.model.past_context(images, proprio, recent.chunks)}
 
     @torch.inference_mode()
     def __call__(self, actions: torch.Tensor) -> torch.Tensor:
         n = actions.shape[1]
         vis, prop = self.model.final_latents(
-            self.ctx_v.expand(n, -1, -1), self.ctx_p.expand(n, -1, -1), actions
+            self.ctx_v.expand(n, -1, -1), self.ctx_p.expand(n, -1, -1), actions, **self.past
         )
         return self.objective(vis, prop, self.goal_v, self.goal_p, self.model.alpha).float()
 
@@ -116,7 +161,7 @@ class SimulatorCost:
         self.env, self.norm, self.goal = env, model.normalisation, np.asarray(goal)
         self.state = self.goal
 
-    def observe(self, state: np.ndarray) -> None:
+    def observe(self, state: np.ndarray, past: EpisodePast | None = None) -> None:
         self.state = np.asarray(state)
 
     def __call__(self, actions: torch.Tensor) -> torch.Tensor:
@@ -137,10 +182,11 @@ def planning_cost(
 
 
 class PlanCost(Protocol):
-    """What the planner scores samples with: re-pointed at the current state before each plan,
-    then called with every sample of an iteration ([L, N, A] normalised model actions -> [N])."""
+    """What the planner scores samples with: re-pointed at the current state and the episode's
+    past before each plan, then called with every sample of an iteration ([L, N, A] normalised
+    model actions -> [N])."""
 
-    def observe(self, state: np.ndarray) -> None: ...
+    def observe(self, state: np.ndarray, past: EpisodePast | None = None) -> None: ...
 
     def __call__(self, actions: torch.Tensor) -> torch.Tensor: ...
 
@@ -185,7 +231,7 @@ def execute_episode(
     done = plans = 0
     while done < steps:
         length = min(config.horizon, (steps - done) // env.frameskip)
-        cost.observe(states[-1])
+        cost.observe(states[-1], EpisodePast.of(states, actions, env.frameskip))
         generator = torch.Generator().manual_seed(noise_seed(seed, episode, plans))
         chunks = plan(cost, length, action_dim, config, generator, k, f"{where} plan {plans}")
         executed = executed_actions(norm, env, chunks[:, None])[0]

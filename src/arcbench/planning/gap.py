@@ -27,7 +27,7 @@ from arcbench.infra.resume import Resume, kept_or_run
 from arcbench.models.world_model import WorldModel
 from arcbench.planning.action_probe import ProbeCost
 from arcbench.planning.cem import CEMConfig
-from arcbench.planning.episodes import Episode, LatentCost, execute_episode
+from arcbench.planning.episodes import Episode, EpisodePast, LatentCost, execute_episode
 from arcbench.planning.study import Done, episode_anchor, episode_columns, trajectory_bytes
 
 
@@ -58,9 +58,9 @@ class GapCost:
         self.spearman: list[float] = []
         self.agree: list[int] = []
 
-    def observe(self, state: np.ndarray) -> None:
-        self.latent.observe(state)
-        self.probe.observe(state)
+    def observe(self, state: np.ndarray, past: EpisodePast | None = None) -> None:
+        self.latent.observe(state, past)
+        self.probe.observe(state, past)
 
     def __call__(self, actions: torch.Tensor) -> torch.Tensor:
         raw, probe = self.latent(actions), self.probe(actions)

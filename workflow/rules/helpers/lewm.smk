@@ -70,5 +70,10 @@ def development_entries(wildcards):
 
 
 def lewm_audits_entries(wildcards):
-    """Every scored env's test pool under the end-to-end JEPA with the official L2."""
-    return pool_entries(config["scoring"]["envs"], ["lewm"])
+    """Every scored env's test pool under the end-to-end JEPA with the official L2, then with
+    its visual-only form (alpha 0) where that scorer is configured."""
+    envs = config["scoring"]["envs"]
+    rows = pool_entries(envs, ["lewm"])
+    if "visual_l2" in config["scoring"]["scorers"]:
+        rows += pool_entries(envs, ["lewm"], scorer="visual_l2")
+    return rows
