@@ -1,4 +1,5 @@
-"""Run every benchmark module in bench/ and print one table of ratios."""
+"""Run every benchmark module in bench/, print one table of ratios and write them, with the host
+and commit, to results/bench/bench.json (bench.record)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,8 @@ import importlib
 import pkgutil
 import sys
 from pathlib import Path
+
+from bench import record
 
 
 def main() -> int:
@@ -17,6 +20,7 @@ def main() -> int:
         module = importlib.import_module(f"bench.{info.name}")
         rows.extend(module.run())
     print_rows(rows)
+    print(f"written: {record.save('main', rows, goal_of)}")
     return 0
 
 

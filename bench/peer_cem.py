@@ -145,6 +145,9 @@ def run() -> list[tuple[str, str, float, float, str]]:
 
 
 if __name__ == "__main__":
-    from bench.__main__ import print_rows
+    from bench import record
+    from bench.__main__ import goal_of, print_rows
 
-    print_rows(run())
+    rows = run()
+    print_rows(rows)
+    print(f"written: {record.save('peer', rows, goal_of)}")

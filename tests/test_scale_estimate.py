@@ -9,7 +9,8 @@ from arcbench.cli import main
 from arcbench.infra.config import per_env
 from arcbench.infra.records import Records
 from arcbench.infra.store import Store
-from arcbench.scale_estimate import estimate, measured_jobs
+from arcbench.scale_estimate import estimate
+from arcbench.timings import measured_jobs
 
 REPO = Path(__file__).resolve().parents[1]
 SCALES = yaml.safe_load((REPO / "config.yaml").read_text())["scales"]

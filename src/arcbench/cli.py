@@ -186,6 +186,7 @@ def build_parser() -> argparse.ArgumentParser:
         _audit_command,
         _replay_command,
         _estimate_command,
+        _timings_command,
     ):
         add(sub)
     return parser
@@ -280,7 +281,8 @@ def _replay_command(sub: Any) -> None:
 def cmd_estimate(args: argparse.Namespace) -> int:
     from arcbench.infra.config import load_yaml
     from arcbench.infra.records import Records
-    from arcbench.scale_estimate import estimate, measured_jobs
+    from arcbench.scale_estimate import estimate
+    from arcbench.timings import measured_jobs
 
     scales = load_yaml(args.config)["scales"]
     for name in (args.measured, args.scale):
@@ -319,6 +321,30 @@ def _estimate_command(sub: Any) -> None:
     est.add_argument("--measured", default="default", help="the scale the records ran at")
     est.add_argument("--config", default="config.yaml", help="for the scales' counts")
     est.set_defaults(func=cmd_estimate)
+
+
+def cmd_timings(args: argparse.Namespace) -> int:
+    from arcbench.timings import format_timings, measured_jobs, rule_timings
+
+    store = _store(args)
+    rows = rule_timings(measured_jobs(Records(store), Path(args.workdir)))
+    if not rows:
+        raise ArcbenchError(f"{store.root}: no run records to time (run the workflow first)")
+    if args.json:
+        print(json.dumps([r.as_dict() for r in rows], indent=1))
+    else:
+        print(format_timings(rows))
+    return 0
+
+
+def _timings_command(sub: Any) -> None:
+    tim = sub.add_parser(
+        "timings",
+        help="per rule: jobs, wall and CPU seconds, peak memory (run records, benchmark files)",
+    )
+    tim.add_argument("--workdir", default=".", help="the run's directory (its benchmarks/)")
+    tim.add_argument("--json", action="store_true", help="one JSON object per rule")
+    tim.set_defaults(func=cmd_timings)
 
 
 def main(argv: list[str] | None = None) -> int:

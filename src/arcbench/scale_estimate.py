@@ -7,22 +7,18 @@ measured seconds x (the job's units at the target scale / its units at the measu
 Rules whose work does not grow (tables, figures, audits over summaries) keep their time.
 
 Times come from the run records (every job has one: its body's start and end), peak memory
-from the `benchmark:` files where a rule has one. The estimate is linear by construction: it
+from the `benchmark:` files where a rule has one (`arcbench.timings` reads both). The estimate is linear by construction: it
 ignores caches, memory pressure and fixed per-job costs that do not grow with the counts.
 """
 
 from __future__ import annotations
 
-import csv
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
-from datetime import datetime
-from pathlib import Path
 from typing import Any
 
 from arcbench.infra.config import per_env, swept_epochs
-from arcbench.infra.records import Records
+from arcbench.timings import Job
 
 Counts = dict[str, Any]
 Units = Callable[[Counts, dict[str, str]], float]
@@ -102,16 +98,6 @@ UNITS: dict[str, Units] = {
 
 
 @dataclass(frozen=True)
-class Job:
-    """One finished job of the measured run."""
-
-    rule: str
-    wildcards: dict[str, str]
-    seconds: float
-    max_rss_mb: float | None
-
-
-@dataclass(frozen=True)
 class RuleEstimate:
     """A rule's measured total and its estimate at the target scale."""
 
@@ -124,42 +110,6 @@ class RuleEstimate:
     @property
     def ratio(self) -> float:
         return self.estimated_s / self.measured_s if self.measured_s else 1.0
-
-
-def _seconds(record: dict[str, Any]) -> float:
-    start, end = (datetime.fromisoformat(record[k]) for k in ("start", "end"))
-    return (end - start).total_seconds()
-
-
-def _peak_memory(workdir: Path, rule: str, wildcards: dict[str, str]) -> float | None:
-    """max_rss (MB) of the job's benchmark file: `benchmarks/<rule>/` then its wildcard values
-    as path parts (`ep<N>` for an epoch count, `all` for a job without wildcards)."""
-    folder = workdir / "benchmarks" / rule
-    wanted = set(wildcards.values()) or {"all"}
-    for tsv in sorted(folder.rglob("*.tsv")) if folder.is_dir() else []:
-        parts = [p.removesuffix(".tsv") for p in tsv.relative_to(folder).parts]
-        if {p[2:] if p.startswith("ep") and p[2:].isdigit() else p for p in parts} == wanted:
-            with open(tsv) as handle:
-                rows = list(csv.DictReader(handle, delimiter="\t"))
-            return max(float(r["max_rss"]) for r in rows) if rows else None
-    return None
-
-
-def measured_jobs(records: Records, workdir: Path) -> list[Job]:
-    """The latest record of every job in the store, with its benchmark's peak memory."""
-    jobs = []
-    for pointer in sorted(records.runs_dir.glob("*/*.json")):
-        record = records.load(json.loads(pointer.read_text())["record"])
-        wildcards = {k: str(v) for k, v in record["wildcards"].items()}
-        jobs.append(
-            Job(
-                record["rule"],
-                wildcards,
-                _seconds(record),
-                _peak_memory(workdir, record["rule"], wildcards),
-            )
-        )
-    return jobs
 
 
 def estimate(jobs: list[Job], measured: Counts, target: Counts) -> list[RuleEstimate]:
