@@ -31,5 +31,8 @@ def test_a_page_holds_result_caption_rule_code_and_lineage() -> None:
 def test_every_page_has_a_caption_file_and_a_unique_name() -> None:
     names = [p.page for p in PAGES]
     assert len(names) == len(set(names))
+    runs = {page.page: f"This run ({page.page})." for page in PAGES}
     for page in PAGES:
-        assert html_pages.caption_text(REPO / "workflow" / "report" / f"{page.page}.rst")
+        caption = html_pages.caption_text(REPO / "workflow" / "report" / f"{page.page}.rst", runs)
+        assert caption.startswith(f"This run ({page.page}). ")  # the run's counts come first
+        assert "{{" not in caption and "**" not in caption

@@ -21,9 +21,10 @@ def test_lewm_is_trained_and_audited_as_table_2(smoke: Workflow) -> None:
     audits = pd.read_csv(smoke.workdir / "results/tables/lewm_audits.csv")
     assert list(audits["env"]) == list(SCORED) * 2  # official_l2, then the visual-only row
     assert audits["model"].str.startswith("lewm (trained locally in this DAG").all()
-    assert list(audits["model"].str.rsplit(" + ", n=1).str[1]) == ["official_l2"] * 4 + [
-        "visual_l2"
-    ] * 4
+    assert (
+        list(audits["model"].str.rsplit(" + ", n=1).str[1])
+        == ["official_l2"] * 4 + ["visual_l2"] * 4
+    )
     for env in SCORED:
         report = json.loads(
             (smoke.workdir / f"results/models/{env}/lewm/training.json").read_text()

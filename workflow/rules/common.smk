@@ -31,6 +31,7 @@ try:
     from arcbench.planning.params import gap_params, study_params
     from arcbench.pools.candidates import env_settings as pool_env_settings
     from arcbench.pools.candidates import spec_from_config
+    from arcbench.report.run_notes import run_note
     from arcbench.report.sections import PAGES
 except ImportError as err:
     raise WorkflowError(

@@ -18,6 +18,7 @@ rule report_pages:
     params:
         code=fingerprint("report_pages.py"),
         pages=report_pages,
+        runs=report_runs,
     script:
         "../scripts/report_pages.py"
 

@@ -13,7 +13,7 @@ with job(snakemake) as j:
             body = html_pages.table_html(data)
         else:
             body = html_pages.figure_html(data, item["title"])
-        caption = html_pages.caption_text(Path(item["caption"]))
+        caption = html_pages.caption_text(Path(item["caption"]), snakemake.params.runs)
         prov = html_pages.provenance(j.store, item["source"])
         page = html_pages.page(item["title"], caption, body, item["source"], prov)
         j.write_bytes(item["output"], page)

@@ -16,7 +16,10 @@ import html
 import io
 import json
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
+
+import jinja2
 
 from arcbench.infra.lineage import format_tree, lineage
 from arcbench.infra.records import Records
@@ -89,6 +92,12 @@ code <code>{html.escape(str(prov["code"]))}</code></p>
     return text.encode()
 
 
-def caption_text(rst: Path) -> str:
-    """The caption file's text with rst emphasis markers dropped (the page shows plain text)."""
-    return " ".join(rst.read_text().replace("**", "").replace("``", "").split())
+def caption_text(rst: Path, runs: dict[str, str]) -> str:
+    """The caption file rendered as Snakemake's report renders it (Jinja2, the rule's params as
+    `snakemake.params`: `runs` holds each page's run note, arcbench.report.run_notes), with rst
+    emphasis markers dropped (the page shows plain text)."""
+    context = SimpleNamespace(params=SimpleNamespace(runs=runs))
+    text = jinja2.Template(rst.read_text(), undefined=jinja2.StrictUndefined).render(
+        snakemake=context
+    )
+    return " ".join(text.replace("**", "").replace("``", "").split())

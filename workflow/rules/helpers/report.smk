@@ -28,6 +28,12 @@ def report_outputs():
     }
 
 
+def report_runs(wildcards):
+    """Each page's run note (arcbench.report.run_notes): this scale's counts, which its caption
+    states before the paper's (Snakemake's report renders it from `params.runs`)."""
+    return {page.page: run_note(page.page, config) for page, _ in report_items()}
+
+
 def report_pages(wildcards):
     """Per page: its source file, kind, title and caption file (the script's params)."""
     return [
