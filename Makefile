@@ -40,12 +40,13 @@ sysdeps-test:
 	@$(call install_missing,$(TEST_DEPS))
 
 # --no-deps: the lock is the complete, resolved set, so pip must not resolve again
-# (and can never pull a CUDA build of torch behind our back).
+# (and can never pull a CUDA build of torch behind our back). A failed install stops here with
+# pip's own error, and no stamp is written (tests/test_setup.py runs it on a broken lock).
 $(STAMP): environment.lock pyproject.toml
 	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install $(PIP_QUIET) --no-deps -r environment.lock 2>&1 | grep -v "is ignored: it is neither" || true
-	$(BIN)/pip install $(PIP_QUIET) --no-deps --no-build-isolation -e . 2>&1 | grep -v "is ignored: it is neither" || true
+	$(BIN)/pip install $(PIP_QUIET) --no-deps -r environment.lock
+	$(BIN)/pip install $(PIP_QUIET) --no-deps --no-build-isolation -e .
 	$(BIN)/python -c "import arcbench, torch, snakemake; assert torch.__version__.startswith('2.13.0'), torch.__version__"
 	touch $(STAMP)
 
@@ -80,9 +81,9 @@ BENCH_STAMP := $(BENCH_VENV)/.installed
 $(BENCH_STAMP): environment.lock bench/peer-requirements.txt pyproject.toml
 	rm -rf $(BENCH_VENV)
 	$(PYTHON) -m venv $(BENCH_VENV)
-	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps -r environment.lock 2>&1 | grep -v "is ignored: it is neither" || true
-	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps -r bench/peer-requirements.txt 2>&1 | grep -v "is ignored: it is neither" || true
-	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps --no-build-isolation -e . 2>&1 | grep -v "is ignored: it is neither" || true
+	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps -r environment.lock
+	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps -r bench/peer-requirements.txt
+	$(BENCH_VENV)/bin/pip install $(PIP_QUIET) --no-deps --no-build-isolation -e .
 	$(BENCH_VENV)/bin/python -c "import importlib.util as u, torch; assert u.find_spec('stable_worldmodel'), 'no stable-worldmodel'; assert torch.__version__.startswith('2.13.0'), torch.__version__"
 	touch $(BENCH_STAMP)
 
