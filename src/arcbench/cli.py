@@ -24,14 +24,40 @@ from arcbench.infra.store import Store, resolve_root
 from arcbench.infra.verify import verify_live
 
 
+def _config(args: argparse.Namespace) -> dict[str, Any]:
+    """The config as the workflow resolves it: `--config` (default ./config.yaml; may be absent
+    then) with each `--configfile` overlay merged over it in order, as Snakemake merges them."""
+    from arcbench.infra.config import deep_merge
+
+    config: dict[str, Any] = {}
+    base = getattr(args, "config", "config.yaml")
+    explicit = base != "config.yaml"
+    for path in [base, *getattr(args, "configfile", [])]:
+        if not Path(path).is_file():
+            if path == base and not explicit:
+                continue
+            raise ArcbenchError(f"{path}: no such config file")
+        loaded = yaml.safe_load(Path(path).read_text()) or {}
+        if not isinstance(loaded, dict):
+            raise ArcbenchError(f"{path}: expected a YAML mapping of config keys, got {loaded!r}")
+        config = deep_merge(config, loaded)
+    return config
+
+
 def _store(args: argparse.Namespace) -> Store:
-    """--store, else ARCBENCH_STORE, else `store:` of ./config.yaml, else the default root."""
-    if args.store is not None:
+    """--store (before or after the subcommand), else ARCBENCH_STORE, else `store:` of the
+    config with its overlays (as the workflow resolves it), else the default root."""
+    if getattr(args, "store", None) is not None:
         return Store(args.store)
-    configured = None
-    if Path("config.yaml").is_file():
-        configured = (yaml.safe_load(Path("config.yaml").read_text()) or {}).get("store")
-    return Store(resolve_root(configured))
+    return Store(resolve_root(_config(args).get("store")))
+
+
+def _checked_env(env: str, known: list[str], args: argparse.Namespace, what: str) -> str:
+    """`--env` must be one the config has (for `what`); the error lists them."""
+    if env not in known:
+        sources = " + ".join([getattr(args, "config", "config.yaml"), *args.configfile])
+        raise ArcbenchError(f"--env '{env}': expected one of {sorted(known)} ({what} in {sources})")
+    return env
 
 
 def cmd_put(args: argparse.Namespace) -> int:
@@ -106,6 +132,8 @@ def cmd_lock_issue(args: argparse.Namespace) -> int:
     )
     if args.scale:
         config["scale"] = args.scale
+    pools = config["scales"][config["scale"]]["pools"]
+    _checked_env(args.env, list(pools), args, f"the pools of scale {config['scale']}")
     spec = spec_from_config(config, args.env, locks.LOCKED_SPLIT)
     anchors, candidates = make_pool(spec, config["seed"], env_settings(config, args.env))
     path = locks.issue(
@@ -118,10 +146,19 @@ def cmd_lock_issue(args: argparse.Namespace) -> int:
 
 def cmd_audit(args: argparse.Namespace) -> int:
     from arcbench import layout
-    from arcbench.audit.summaries import anchor_metrics, summarise_anchors, user_scores
+    from arcbench.audit.summaries import anchor_metrics, summarise_anchors
+    from arcbench.audit.user_scores import user_scores
     from arcbench.formats import tables
+    from arcbench.infra.atomicio import atomic_write_bytes
     from arcbench.report.writers import to_csv
 
+    config = _config(args)
+    if "scales" in config:
+        pools = config["scales"][config.get("scale", "default")]["pools"]
+        _checked_env(args.env, list(pools), args, "the pools of the configured scale")
+    out = Path(args.out or Path(args.scores).with_suffix(".audit.csv").name)
+    if out.exists() and not args.force:
+        raise ArcbenchError(f"{out}: exists; pass --force to overwrite it, or --out another file")
     pool = {
         name: layout.path(name, args.results, env=args.env, split=args.split)
         for name in ("anchors", "costs")
@@ -131,13 +168,27 @@ def cmd_audit(args: argparse.Namespace) -> int:
             f"{pool['costs']}: no stored pool for env '{args.env}', split '{args.split}' "
             f"(build it first: snakemake {layout.path('costs', env=args.env, split=args.split)})"
         )
-    costs = tables.read("costs", pool["costs"])
-    scores, costs = user_scores(args.scores, costs)
-    per = anchor_metrics(scores, costs, tables.read("anchors", pool["anchors"]))
+    checked = user_scores(args.scores, tables.read("costs", pool["costs"]))
+    for note in checked.casts:
+        print(f"arcbench: note: {note}", file=sys.stderr)
+    if checked.scored_anchors < checked.pool_anchors:
+        print(
+            f"arcbench: warning: {args.scores} scores {checked.scored_anchors} of the pool's "
+            f"{checked.pool_anchors} anchors; the audit covers those only",
+            file=sys.stderr,
+        )
+    anchors = tables.read("anchors", pool["anchors"])
+    per = anchor_metrics(checked.scores, checked.costs, anchors)
     row = summarise_anchors(per, args.level, args.resamples, args.seed)
-    row = {"scores": args.scores, "env": args.env, "split": args.split, **row}
-    out = Path(args.out or Path(args.scores).with_suffix(".audit.csv").name)
-    out.write_bytes(to_csv([row]))
+    row = {
+        "scores": args.scores,
+        "env": args.env,
+        "split": args.split,
+        "scored_anchors": checked.scored_anchors,
+        "pool_anchors": checked.pool_anchors,
+        **row,
+    }
+    atomic_write_bytes(out, to_csv([row]))
     width = max(len(k) for k in row)
     for key, value in row.items():
         shown = f"{value:.4f}" if isinstance(value, float) else value
@@ -154,15 +205,21 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from arcbench import layout
     from arcbench.envs.registry import make_env
     from arcbench.formats import tables
-    from arcbench.infra.config import load_yaml
     from arcbench.planning.study import replay_stored
     from arcbench.pools.candidates import env_settings
 
+    config = _config(args)
+    study_envs = {"masking": "closed_loop", "cadence": "cadence", "gap": "gap"}[args.study]
+    if study_envs == "cadence":
+        known = list(config["scales"][config.get("scale", "default")]["cadence"]["episodes"])
+    else:
+        known = list(config[study_envs]["envs"])
+    _checked_env(args.env, known, args, f"the envs of the {args.study} study")
     where = {"env": args.env, "model": args.model, "planner": args.planner}  # planner: gap only
     prefix = "" if args.study == "masking" else f"{args.study}_"
     episodes = tables.read("episodes", layout.path(f"{prefix}episodes", args.results, **where))
     trajectories = dict(np.load(layout.path(f"{prefix}trajectories", args.results, **where)))
-    env = make_env(args.env, env_settings(load_yaml(args.config), args.env))
+    env = make_env(args.env, env_settings(config, args.env))
     bad = replay_stored(env, episodes, trajectories)
     env.close()
     for line in bad:
@@ -192,17 +249,37 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _options(
+    parser: argparse.ArgumentParser, what: str = "for `store:`"
+) -> argparse.ArgumentParser:
+    """The options every command that resolves the store or reads config takes, after its name
+    as well as before: `--store`, `--config` and repeatable `--configfile` overlays."""
+    parser.add_argument(
+        "--store", default=argparse.SUPPRESS, help="store root (overrides the config's `store:`)"
+    )
+    parser.add_argument("--config", default="config.yaml", help=f"the workflow config ({what})")
+    parser.add_argument(
+        "--configfile",
+        action="append",
+        default=[],
+        help="an overlay merged over --config, in order, as snakemake --configfile (repeatable)",
+    )
+    return parser
+
+
 def _store_commands(sub: Any) -> None:
     store = sub.add_parser("store", help="content-addressed artifact store").add_subparsers(
         dest="action", required=True
     )
-    put = store.add_parser("put", help="put files into the store, print their sha256")
+    put = _options(store.add_parser("put", help="put files into the store, print their sha256"))
     put.add_argument("files", nargs="+")
     put.set_defaults(func=cmd_put)
-    store.add_parser(
-        "verify", help="re-hash every object; quarantine and report corrupt ones"
+    _options(
+        store.add_parser("verify", help="re-hash every object; quarantine and report corrupt ones")
     ).set_defaults(func=cmd_verify)
-    gcp = store.add_parser("gc", help="remove objects outside the lineage of the current results")
+    gcp = _options(
+        store.add_parser("gc", help="remove objects outside the lineage of the current results")
+    )
     gcp.add_argument("--yes", action="store_true", help="really delete (default: dry run)")
     gcp.add_argument(
         "--roots",
@@ -211,13 +288,15 @@ def _store_commands(sub: Any) -> None:
         help="folders whose files are kept, with their lineage",
     )
     gcp.set_defaults(func=cmd_gc)
-    store.add_parser(
-        "ls", help="list objects with size and the paths that produced them"
+    _options(
+        store.add_parser("ls", help="list objects with size and the paths that produced them")
     ).set_defaults(func=cmd_ls)
 
 
 def _prov_command(sub: Any) -> None:
-    prov = sub.add_parser("prov", help="lineage of a workflow artifact back to its sources")
+    prov = _options(
+        sub.add_parser("prov", help="lineage of a workflow artifact back to its sources")
+    )
     prov.add_argument("path")
     fmt = prov.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true", help="the lineage tree as JSON")
@@ -237,20 +316,17 @@ def _lock_commands(sub: Any) -> None:
     issue.add_argument(
         "--reason", required=True, help="why the lock is issued or changed (recorded in the lock)"
     )
-    issue.add_argument("--config", default="config.yaml")
-    issue.add_argument(
-        "--configfile",
-        action="append",
-        default=[],
-        help="overlay merged over --config (repeatable)",
-    )
+    _options(issue, "for the pools and `locks:`")
     issue.add_argument("--locks", help="lock folder (default: config `locks:`)")
     issue.set_defaults(func=cmd_lock_issue)
 
 
 def _audit_command(sub: Any) -> None:
-    aud = sub.add_parser(
-        "audit", help="audit your own score table against a stored pool's candidates and costs"
+    aud = _options(
+        sub.add_parser(
+            "audit", help="audit your own score table against a stored pool's candidates and costs"
+        ),
+        "for the envs of the pools",
     )
     aud.add_argument(
         "--scores", required=True, help="parquet: anchor_id, cand_id, score (lower = preferred)"
@@ -262,11 +338,15 @@ def _audit_command(sub: Any) -> None:
     aud.add_argument("--level", type=float, default=0.95, help="bootstrap CI level")
     aud.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples")
     aud.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    aud.add_argument("--force", action="store_true", help="overwrite an existing --out file")
     aud.set_defaults(func=cmd_audit)
 
 
 def _replay_command(sub: Any) -> None:
-    rep = sub.add_parser("replay", help="re-execute stored closed-loop episodes in the simulator")
+    rep = _options(
+        sub.add_parser("replay", help="re-execute stored closed-loop episodes in the simulator"),
+        "for the envs and the simulator settings",
+    )
     rep.add_argument("--env", required=True)
     rep.add_argument("--model", default="local")
     rep.add_argument(
@@ -274,17 +354,17 @@ def _replay_command(sub: Any) -> None:
     )
     rep.add_argument("--planner", default="raw", help="the closed-loop gap's planner (--study gap)")
     rep.add_argument("--results", default="results", help="the workflow's results folder")
-    rep.add_argument("--config", default="config.yaml", help="for the simulator settings")
     rep.set_defaults(func=cmd_replay)
 
 
 def cmd_estimate(args: argparse.Namespace) -> int:
-    from arcbench.infra.config import load_yaml
-    from arcbench.infra.records import Records
     from arcbench.scale_estimate import estimate
     from arcbench.timings import measured_jobs
 
-    scales = load_yaml(args.config)["scales"]
+    config = _config(args)
+    if "scales" not in config:
+        raise ArcbenchError(f"{args.config}: no 'scales' key (the scales' counts are needed)")
+    scales = config["scales"]
     for name in (args.measured, args.scale):
         if name not in scales:
             raise ArcbenchError(
@@ -314,12 +394,14 @@ def cmd_estimate(args: argparse.Namespace) -> int:
 
 
 def _estimate_command(sub: Any) -> None:
-    est = sub.add_parser(
-        "estimate", help="each rule's time at another scale, from this run's records"
+    est = _options(
+        sub.add_parser(
+            "estimate", help="each rule's time at another scale, from this run's records"
+        ),
+        "for the scales' counts and `store:`",
     )
     est.add_argument("--scale", default="paper", help="the scale to estimate")
     est.add_argument("--measured", default="default", help="the scale the records ran at")
-    est.add_argument("--config", default="config.yaml", help="for the scales' counts")
     est.set_defaults(func=cmd_estimate)
 
 
@@ -338,9 +420,11 @@ def cmd_timings(args: argparse.Namespace) -> int:
 
 
 def _timings_command(sub: Any) -> None:
-    tim = sub.add_parser(
-        "timings",
-        help="per rule: jobs, wall and CPU seconds, peak memory (run records, benchmark files)",
+    tim = _options(
+        sub.add_parser(
+            "timings",
+            help="per rule: jobs, wall and CPU seconds, peak memory (run records, benchmark files)",
+        )
     )
     tim.add_argument("--workdir", default=".", help="the run's directory (its benchmarks/)")
     tim.add_argument("--json", action="store_true", help="one JSON object per rule")

@@ -11,11 +11,9 @@ from typing import Any
 
 import pandas as pd
 import pyarrow as pa
-import pyarrow.compute as pc
 
 from arcbench.audit import metrics, stats
 from arcbench.formats import tables
-from arcbench.infra.errors import ArcbenchError
 
 
 def anchor_metrics(scores: pa.Table, costs: pa.Table, anchors: pa.Table) -> pd.DataFrame:
@@ -83,47 +81,6 @@ def interval_cell(mean: float, low: float, high: float) -> str:
 def regret_cell(row: dict[str, Any]) -> str:
     """The mean top-1 regret of a summary row with its CI (`interval_cell`)."""
     return interval_cell(row["mean_top1_regret"], row["regret_ci_low"], row["regret_ci_high"])
-
-
-def user_scores(path: str, costs: pa.Table) -> tuple[pa.Table, pa.Table]:
-    """A user's score table checked against a pool: the declared columns, known anchors, and
-    every candidate of each scored anchor (errors name the file, column, anchor or candidate).
-    Returns the scores and the costs of the scored anchors."""
-    scores = tables.read("scores", path)  # refuses NaN and inf scores, naming the first
-    pool = costs.select(["anchor_id", "cand_id"]).to_pandas()
-    given = scores.select(["anchor_id", "cand_id"]).to_pandas()
-    unknown = sorted(set(given["anchor_id"]) - set(pool["anchor_id"]))
-    if unknown:
-        raise ArcbenchError(
-            f"{path}: anchor_id {unknown[:5]} not in the pool ({len(unknown)} unknown); "
-            f"the pool has anchor_id {int(pool['anchor_id'].min())}..{int(pool['anchor_id'].max())}"
-        )
-    if given.empty:
-        raise ArcbenchError(f"{path}: the score table has no rows (expected one per candidate)")
-    merged = given.merge(pool, how="left", indicator=True)
-    strange = merged[
-        (merged["_merge"] == "left_only") & merged["anchor_id"].isin(pool["anchor_id"])
-    ]
-    if len(strange):
-        first = strange.iloc[0]
-        raise ArcbenchError(
-            f"{path}: anchor {int(first['anchor_id'])} has no candidate cand_id "
-            f"{int(first['cand_id'])} in the pool ({len(strange)} unknown candidates)"
-        )
-    if given.duplicated().any():
-        dup = given[given.duplicated()].iloc[0].to_dict()
-        raise ArcbenchError(f"{path}: candidate {dup} is scored more than once")
-    scored = pool[pool["anchor_id"].isin(set(given["anchor_id"]))]
-    missing = scored.merge(given, how="left", indicator=True).query("_merge == 'left_only'")
-    if len(missing):
-        first = missing.iloc[0]
-        raise ArcbenchError(
-            f"{path}: anchor {int(first['anchor_id'])} has no score for cand_id "
-            f"{int(first['cand_id'])} ({len(missing)} candidates of scored anchors unscored); "
-            "every candidate of a scored anchor needs a score"
-        )
-    keep = pc.is_in(costs.column("anchor_id"), value_set=scores.column("anchor_id"))
-    return scores, costs.filter(keep)
 
 
 def summarise_entry(entry: dict[str, str], settings: dict[str, Any]) -> tuple[pa.Table, dict]:
