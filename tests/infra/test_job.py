@@ -195,3 +195,18 @@ def test_kept_units_outlive_a_failed_job_and_go_when_it_succeeds(
         assert j.resume().folder == folder and j.resume().load("episode0") is not None
         j.write_bytes("results/out.bin", b"output")
     assert not folder.exists()
+
+
+def test_every_torch_job_of_the_smoke_build_ran_deterministic(smoke) -> None:
+    """Deterministic algorithms are on inside the jobs themselves (the run record says so for
+    each job that imported torch), not only where a test calls `configure_torch`."""
+    records = Records(Store(smoke.store))
+    seen = {}
+    for _, record in records.latest():
+        if record.get("torch") is not None:
+            seen[(record["rule"], tuple(sorted(record["wildcards"].items())))] = record["torch"]
+    rules = {rule for rule, _ in seen}
+    assert {"train_encoder", "train_predictor", "train_lewm", "score", "masking_episodes"} <= rules
+    undetermined = [key for key, state in seen.items() if not state["deterministic"]]
+    assert not undetermined, undetermined[:5]
+    assert all(state["threads"] >= 1 for state in seen.values())

@@ -161,6 +161,7 @@ class Job:
             "platform": platform.platform(),
             "host": execution_host(),
             "threads": self.threads,
+            "torch": torch_state(),
             "log": self.log,
             "start": self._start,
             "end": now(),
@@ -168,6 +169,19 @@ class Job:
         }
         Records(self.store).save(record)
         return record
+
+
+def torch_state() -> dict[str, Any] | None:
+    """How torch ran in this job, if it ran at all (None: never imported): the thread count and
+    whether deterministic algorithms were on, which every torch job's numerics rely on for its
+    byte-identical outputs (`arcbench.runtime.configure_torch`); the record shows it held."""
+    torch = sys.modules.get("torch")
+    if torch is None:
+        return None
+    return {
+        "deterministic": bool(torch.are_deterministic_algorithms_enabled()),
+        "threads": int(torch.get_num_threads()),
+    }
 
 
 def _file_entry(path: str, sha: str | None = None) -> dict[str, Any]:
