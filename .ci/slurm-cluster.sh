@@ -4,27 +4,31 @@
 #
 #   .ci/slurm-cluster.sh start STATE_DIR [CPUS]   munged, slurmctld and slurmd; waits until idle
 #   .ci/slurm-cluster.sh stop STATE_DIR           stops the three daemons it started
+#   .ci/slurm-cluster.sh env STATE_DIR            prints `export SLURM_CONF=...` for clients
+#
+# Everything runs from private directories, so the machine is left as it was found: the
+# generated slurm.conf is STATE_DIR/slurm.conf, which every daemon (-f) and client (SLURM_CONF,
+# which sbatch passes on to the jobs) reads; munged has its own key, socket, pid, seed and log in
+# a directory of its own (created under /tmp, because munged runs as user munge and must reach
+# it; its path is STATE_DIR/munge.dir), and slurm.conf points SLURM at that socket (AuthInfo).
+# Nothing under /etc/slurm or /etc/munge is read, created or changed.
 #
 # The cluster's owner is the process that ran `start` (its parent, or ARCBENCH_SLURM_OWNER): a
 # later `start` stops a cluster of this script's whose owner has died (a test session killed
-# before its teardown) and refuses one whose owner is alive.
-# Needs root (slurmd runs jobs as their submitter, munged as user munge). Everything the cluster
-# keeps (state, spool, logs, the job-completion log) lives in STATE_DIR; the one file outside it
-# is /etc/slurm/slurm.conf, where slurmd insists on reading its config. That file is written only
-# when it is absent or was written by this script, so a real cluster's config is never touched.
+# before its teardown; the running one is named in /run/arcbench-slurm) and refuses one whose
+# owner is alive. Needs root (slurmd runs jobs as their submitter, munged as user munge).
 # CPUS (default: this machine's count) may exceed the cores: more concurrent jobs than cores
 # is what a shared store sees on a real cluster.
 set -euo pipefail
 
-CONF=/etc/slurm/slurm.conf
-MARK="# written by arcbench .ci/slurm-cluster.sh"
 NODE=arcbench-node
+REGISTRY=/run/arcbench-slurm/current
 
 die() { echo "slurm-cluster: $*" >&2; exit 1; }
 
 need_tools() {
   local missing=""
-  for tool in munged slurmctld slurmd sbatch squeue scontrol; do
+  for tool in munged mungekey slurmctld slurmd sbatch squeue scontrol; do
     command -v "$tool" >/dev/null || missing="$missing $tool"
   done
   [ -z "$missing" ] || die "missing:$missing; install with: sudo apt-get install -y munge slurmctld slurmd slurm-client"
@@ -32,18 +36,16 @@ need_tools() {
 }
 
 write_conf() {
-  local state=$1 cpus=$2
-  if [ -e "$CONF" ] && ! grep -qF "$MARK" "$CONF"; then
-    die "$CONF exists and was not written by this script; refusing to replace a real cluster's config"
-  fi
-  mkdir -p /etc/slurm "$state/ctld" "$state/spool"
-  cat >"$CONF.tmp" <<EOF
-$MARK (state in $state)
+  local state=$1 cpus=$2 socket=$3
+  mkdir -p "$state/ctld" "$state/spool"
+  cat >"$state/slurm.conf.tmp" <<CONF
+# written by arcbench .ci/slurm-cluster.sh (state in $state)
 ClusterName=arcbench
 SlurmctldHost=localhost(127.0.0.1)
 SlurmUser=root
 AuthType=auth/munge
 CredType=cred/munge
+AuthInfo=socket=$socket
 StateSaveLocation=$state/ctld
 SlurmdSpoolDir=$state/spool
 SlurmctldPidFile=$state/slurmctld.pid
@@ -69,23 +71,27 @@ ReturnToService=2
 SlurmdParameters=config_overrides
 NodeName=$NODE NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$(( $(free -m | awk '/^Mem:/{print $2}') * 9 / 10 )) State=UNKNOWN
 PartitionName=main Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
-EOF
-  mv "$CONF.tmp" "$CONF"
+CONF
+  mv "$state/slurm.conf.tmp" "$state/slurm.conf"
 }
 
+# munged with a key, socket and state of its own; prints the socket's path
 start_munge() {
-  local state=$1
-  # munged runs as user munge; its socket directory must be world-readable (clients connect)
-  install -d -o munge -g munge -m 0755 /run/munge
-  install -d -o munge -g munge -m 0700 /etc/munge /var/lib/munge /var/log/munge
-  [ -s /etc/munge/munge.key ] || mungekey --create --keyfile /etc/munge/munge.key
-  chown munge:munge /etc/munge/munge.key
-  chmod 0400 /etc/munge/munge.key
-  if ! munge -n >/dev/null 2>&1; then
-    runuser -u munge -- munged --pid-file=/run/munge/arcbench.pid
-    cp /run/munge/arcbench.pid "$state/munged.pid"
-  fi
-  munge -n | unmunge >/dev/null || die "munge does not authenticate (see /var/log/munge/munged.log)"
+  local state=$1 dir
+  dir=$(mktemp -d /tmp/arcbench-munge.XXXXXX)
+  echo "$dir" >"$state/munge.dir"
+  chown munge:munge "$dir"
+  chmod 0711 "$dir"  # clients reach the socket; only munge lists or writes the directory
+  mungekey --create --keyfile "$dir/munge.key" >/dev/null
+  chown munge:munge "$dir/munge.key"
+  chmod 0400 "$dir/munge.key"
+  runuser -u munge -- munged --key-file="$dir/munge.key" --socket="$dir/munge.socket" \
+    --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$dir/munged.seed" \
+    || die "munged did not start (see $dir/munged.log)"
+  cp "$dir/munged.pid" "$state/munged.pid"
+  munge -n --socket="$dir/munge.socket" | unmunge --socket="$dir/munge.socket" >/dev/null \
+    || die "munge does not authenticate (see $dir/munged.log)"
+  echo "$dir/munge.socket"
 }
 
 wait_idle() {
@@ -99,39 +105,40 @@ wait_idle() {
   die "node $NODE did not come up; see $state/slurmctld.log and $state/slurmd.log"
 }
 
-# A cluster this script started whose owner (the process that ran `start`, e.g. a test session
-# killed before its teardown) is gone is stopped; any other running cluster is left alone.
+# A cluster this script started whose owner is gone is stopped; a live one is refused.
 stop_if_orphaned() {
   local prev owner
-  prev=$(sed -n "s|^$MARK (state in \(.*\))$|\1|p" "$CONF" | head -n 1)
+  [ -s "$REGISTRY" ] || return 0
+  prev=$(cat "$REGISTRY")
   owner=$(cat "$prev/owner" 2>/dev/null || true)
-  if [ -z "$prev" ] || [ -z "$owner" ] || kill -0 "$owner" 2>/dev/null; then
-    die "a slurmctld already answers for $CONF; stop it first ($0 stop ITS_STATE_DIR)"
+  if [ -n "$owner" ] && kill -0 "$owner" 2>/dev/null; then
+    die "a cluster of this script is running (state in $prev, owner PID $owner); stop it first ($0 stop $prev)"
   fi
-  echo "slurm-cluster: stopping an orphaned cluster (its owner, PID $owner, is gone; state in $prev)" >&2
+  echo "slurm-cluster: stopping an orphaned cluster (its owner, PID ${owner:-?}, is gone; state in $prev)" >&2
   stop "$prev"
 }
 
 start() {
-  local state cpus
+  local state cpus socket
   state=$(realpath -m "$1")
   cpus=${2:-$(nproc)}
   need_tools
-  if [ -e "$CONF" ] && scontrol ping 2>/dev/null | grep -q UP; then
-    stop_if_orphaned
-  fi
-  mkdir -p "$state"
+  stop_if_orphaned
+  mkdir -p "$state" "$(dirname "$REGISTRY")"
   echo "${ARCBENCH_SLURM_OWNER:-$PPID}" >"$state/owner"
-  write_conf "$state" "$cpus"
-  start_munge "$state"
-  slurmctld -i
-  slurmd -N "$NODE"
+  socket=$(start_munge "$state")
+  write_conf "$state" "$cpus" "$socket"
+  echo "$state" >"$REGISTRY"
+  export SLURM_CONF="$state/slurm.conf"
+  scontrol ping 2>/dev/null | grep -q UP && die "a slurmctld already answers on this cluster's port"
+  slurmctld -i -f "$SLURM_CONF"
+  slurmd -N "$NODE" -f "$SLURM_CONF"
   wait_idle "$state"
-  echo "slurm-cluster: up (node $NODE, $cpus CPUs, state in $state)"
+  echo "slurm-cluster: up (node $NODE, $cpus CPUs, state in $state; export SLURM_CONF=$SLURM_CONF)"
 }
 
 stop() {
-  local state pid
+  local state pid dir
   state=$(realpath -m "$1")
   local pids=""
   for daemon in slurmd slurmctld munged; do  # all at once, then wait for each
@@ -143,11 +150,14 @@ stop() {
   for pid in $pids; do
     for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
   done
-  if [ -e "$CONF" ] && grep -qF "$MARK (state in $state)" "$CONF"; then rm -f "$CONF"; fi
+  dir=$(cat "$state/munge.dir" 2>/dev/null || true)
+  case "$dir" in /tmp/arcbench-munge.*) rm -rf "$dir" ;; esac
+  if [ -s "$REGISTRY" ] && [ "$(cat "$REGISTRY")" = "$state" ]; then rm -f "$REGISTRY"; fi
 }
 
 case "${1:-}" in
   start) [ $# -ge 2 ] || die "usage: $0 start STATE_DIR [CPUS]"; start "$2" "${3:-}" ;;
   stop) [ $# -eq 2 ] || die "usage: $0 stop STATE_DIR"; stop "$2" ;;
-  *) die "usage: $0 start STATE_DIR [CPUS] | stop STATE_DIR" ;;
+  env) [ $# -eq 2 ] || die "usage: $0 env STATE_DIR"; echo "export SLURM_CONF=$(realpath -m "$2")/slurm.conf" ;;
+  *) die "usage: $0 start STATE_DIR [CPUS] | stop STATE_DIR | env STATE_DIR" ;;
 esac

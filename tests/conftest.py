@@ -364,9 +364,23 @@ def http_server() -> Iterator[LocalServer]:
 # -- a single-node SLURM cluster on 127.0.0.1 ---------------------------------------------------
 @dataclass
 class SlurmCluster:
-    """The cluster `.ci/slurm-cluster.sh` started: its state folder and job-completion log."""
+    """The cluster `.ci/slurm-cluster.sh` started: its state folder (with the private slurm.conf
+    every daemon and client reads) and job-completion log."""
 
     state: Path
+    system_config_before: dict[str, tuple] = field(default_factory=dict)  # `tree_state()`
+
+    @property
+    def conf(self) -> Path:
+        return self.state / "slurm.conf"
+
+    def daemons(self) -> dict[str, list[str]]:
+        """Each daemon's command line, from its pid file (slurmctld, slurmd, munged)."""
+        lines = {}
+        for daemon in ("slurmctld", "slurmd", "munged"):
+            pid = (self.state / f"{daemon}.pid").read_text().split()[0]
+            lines[daemon] = Path(f"/proc/{pid}/cmdline").read_bytes().decode().split("\0")[:-1]
+        return lines
 
     def finished(self) -> dict[str, dict[str, str]]:
         """SLURM job id -> the fields slurmctld logged when the job ended (JobState, times...)."""
@@ -378,19 +392,41 @@ class SlurmCluster:
         return jobs
 
 
+SYSTEM_CONFIG = (Path("/etc/slurm"), Path("/etc/munge"))
+
+
+def tree_state(roots: tuple[Path, ...] = SYSTEM_CONFIG) -> dict[str, tuple]:
+    """Every path under `roots` with its type, size, mode and mtime (absent roots: nothing)."""
+    state = {}
+    for root in roots:
+        for path in [root, *root.rglob("*")] if root.exists() else []:
+            info = path.lstat()
+            state[str(path)] = (info.st_mode, info.st_size, info.st_mtime_ns)
+    return state
+
+
 @pytest.fixture(scope="session")
 def slurm_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[SlurmCluster]:
     """slurmctld + slurmd + munged for the session (8 CPUs declared on this machine's cores, so
-    jobs overlap as on a cluster), stopped afterwards. `make test` installs the packages; without
-    root the daemons cannot start, and the SLURM tests are skipped saying so."""
+    jobs overlap as on a cluster), stopped afterwards; the session's SLURM clients (sbatch,
+    squeue, Snakemake's executor, and the jobs they submit) read its private config through
+    SLURM_CONF. `make test` installs the packages; without root the daemons cannot start, and
+    the SLURM tests are skipped saying so."""
     if os.geteuid() != 0:
         pytest.skip("the SLURM tests start slurmd and munged, which need root (CI runs as root)")
     script = REPO / ".ci" / "slurm-cluster.sh"
     state = tmp_path_factory.mktemp("slurm")
+    before = tree_state()
     proc = subprocess.run([str(script), "start", str(state), "8"], capture_output=True, text=True)
     if proc.returncode != 0:
         pytest.fail(f"{script} start failed:\n{proc.stdout}\n{proc.stderr}")
+    previous = os.environ.get("SLURM_CONF")
+    os.environ["SLURM_CONF"] = str(state / "slurm.conf")
     try:
-        yield SlurmCluster(state)
+        yield SlurmCluster(state, before)
     finally:
         subprocess.run([str(script), "stop", str(state)], capture_output=True, text=True)
+        if previous is None:
+            os.environ.pop("SLURM_CONF", None)
+        else:
+            os.environ["SLURM_CONF"] = previous

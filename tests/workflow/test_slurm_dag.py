@@ -114,7 +114,7 @@ def test_the_audit_chain_runs_on_slurm_with_the_local_builds_bytes_and_provenanc
     assert f"SLURM-job '{killed[0]}' failed, SLURM status is: 'CANCELLED'" in log
     # the records: written inside a completed SLURM job, same provenance as the local build
     smoke_records, records = Records(Store(smoke.store)), Records(Store(wf.store))
-    assert len(rebuilt) == 9 and set(rebuilt) <= set(map(str, files))  # pool 3, scores 3, 3
+    assert len(rebuilt) == 10 and set(rebuilt) <= set(map(str, files))  # pool 3, scores 4, 3
     for path in rebuilt:
         with chdir(work):
             _, record = records.producer(path)

@@ -1,4 +1,5 @@
-"""`results/bench/bench.json`: each entry point's section with its host, commit and ratios."""
+"""`results/bench/bench.json` (bench/record.py): each entry point's section with its host,
+commit and ratios."""
 
 from __future__ import annotations
 
