@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 TARGET ?= results/tables/official_audits.csv
-PIP_QUIET := --quiet --disable-pip-version-check --no-input
+PIP_QUIET := --quiet --quiet --disable-pip-version-check --no-input # -qq: errors only (a failure still shows pip's message)
 
 .PHONY: help run smoke test bench lock lint venv sysdeps sysdeps-test report
 

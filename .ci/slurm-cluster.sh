@@ -4,7 +4,7 @@
 #
 #   .ci/slurm-cluster.sh start STATE_DIR [CPUS]   munged, slurmctld and slurmd; waits until idle
 #   .ci/slurm-cluster.sh stop STATE_DIR           stops the three daemons it started
-#   .ci/slurm-cluster.sh env STATE_DIR            prints `export SLURM_CONF=...` for clients
+#   .ci/slurm-cluster.sh env STATE_DIR            prints the `export SLURM_CONF=... PATH=...` of clients
 #
 # Everything runs from private directories, so the machine is left as it was found: the
 # generated slurm.conf is STATE_DIR/slurm.conf, which every daemon (-f) and client (SLURM_CONF,
@@ -12,6 +12,10 @@
 # a directory of its own (created under /tmp, because munged runs as user munge and must reach
 # it; its path is STATE_DIR/munge.dir), and slurm.conf points SLURM at that socket (AuthInfo).
 # Nothing under /etc/slurm or /etc/munge is read, created or changed.
+# One client cannot be reached that way: Snakemake's job-step plugin runs each rule with `srun`
+# after dropping every SLURM_* variable but the allocation's identity, SLURM_CONF included, so
+# STATE_DIR/bin holds an `srun` that sets SLURM_CONF and runs the real one; `env` puts it first
+# on PATH (which the jobs inherit). On a real cluster the config sits where srun looks anyway.
 #
 # The cluster's owner is the process that ran `start` (its parent, or ARCBENCH_SLURM_OWNER): a
 # later `start` stops a cluster of this script's whose owner has died (a test session killed
@@ -94,6 +98,15 @@ start_munge() {
   echo "$dir/munge.socket"
 }
 
+# srun that finds this cluster's config whatever the caller dropped from its environment
+write_srun() {
+  local state=$1 real
+  real=$(command -v srun) || die "missing: srun; install with: sudo apt-get install -y slurm-client"
+  mkdir -p "$state/bin"
+  printf '#!/bin/sh\nSLURM_CONF=%s exec %s "$@"\n' "$state/slurm.conf" "$real" >"$state/bin/srun"
+  chmod 0755 "$state/bin/srun"
+}
+
 wait_idle() {
   local state=$1
   for _ in $(seq 1 60); do
@@ -129,6 +142,7 @@ start() {
   socket=$(start_munge "$state")
   write_conf "$state" "$cpus" "$socket"
   echo "$state" >"$REGISTRY"
+  write_srun "$state"
   export SLURM_CONF="$state/slurm.conf"
   scontrol ping 2>/dev/null | grep -q UP && die "a slurmctld already answers on this cluster's port"
   slurmctld -i -f "$SLURM_CONF"
@@ -158,6 +172,7 @@ stop() {
 case "${1:-}" in
   start) [ $# -ge 2 ] || die "usage: $0 start STATE_DIR [CPUS]"; start "$2" "${3:-}" ;;
   stop) [ $# -eq 2 ] || die "usage: $0 stop STATE_DIR"; stop "$2" ;;
-  env) [ $# -eq 2 ] || die "usage: $0 env STATE_DIR"; echo "export SLURM_CONF=$(realpath -m "$2")/slurm.conf" ;;
+  env) [ $# -eq 2 ] || die "usage: $0 env STATE_DIR"
+       echo "export SLURM_CONF=$(realpath -m "$2")/slurm.conf PATH=$(realpath -m "$2")/bin:\$PATH" ;;
   *) die "usage: $0 start STATE_DIR [CPUS] | stop STATE_DIR | env STATE_DIR" ;;
 esac

@@ -420,13 +420,17 @@ def slurm_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[SlurmClu
     proc = subprocess.run([str(script), "start", str(state), "8"], capture_output=True, text=True)
     if proc.returncode != 0:
         pytest.fail(f"{script} start failed:\n{proc.stdout}\n{proc.stderr}")
-    previous = os.environ.get("SLURM_CONF")
+    # the clients' environment: the private config, and the srun that finds it (the script's
+    # `env`; Snakemake's job step drops SLURM_CONF before its srun)
+    previous = {key: os.environ.get(key) for key in ("SLURM_CONF", "PATH")}
     os.environ["SLURM_CONF"] = str(state / "slurm.conf")
+    os.environ["PATH"] = f"{state / 'bin'}{os.pathsep}{os.environ['PATH']}"
     try:
         yield SlurmCluster(state, before)
     finally:
         subprocess.run([str(script), "stop", str(state)], capture_output=True, text=True)
-        if previous is None:
-            os.environ.pop("SLURM_CONF", None)
-        else:
-            os.environ["SLURM_CONF"] = previous
+        for key, value in previous.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value

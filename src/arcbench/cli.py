@@ -12,63 +12,25 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from arcbench import __version__
+from arcbench.cli_options import checked_env, common_options, resolved_config, resolved_store
 from arcbench.infra.environment import REPO_ROOT
 from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.gc import gc
 from arcbench.infra.lineage import format_dot, format_tree, lineage
 from arcbench.infra.records import Records
-from arcbench.infra.store import Store, resolve_root
 from arcbench.infra.verify import verify_live
 
 
-def _config(args: argparse.Namespace) -> dict[str, Any]:
-    """The config as the workflow resolves it: `--config` (default ./config.yaml; may be absent
-    then) with each `--configfile` overlay merged over it in order, as Snakemake merges them."""
-    from arcbench.infra.config import deep_merge
-
-    config: dict[str, Any] = {}
-    base = getattr(args, "config", "config.yaml")
-    explicit = base != "config.yaml"
-    for path in [base, *getattr(args, "configfile", [])]:
-        if not Path(path).is_file():
-            if path == base and not explicit:
-                continue
-            raise ArcbenchError(f"{path}: no such config file")
-        loaded = yaml.safe_load(Path(path).read_text()) or {}
-        if not isinstance(loaded, dict):
-            raise ArcbenchError(f"{path}: expected a YAML mapping of config keys, got {loaded!r}")
-        config = deep_merge(config, loaded)
-    return config
-
-
-def _store(args: argparse.Namespace) -> Store:
-    """--store (before or after the subcommand), else ARCBENCH_STORE, else `store:` of the
-    config with its overlays (as the workflow resolves it), else the default root."""
-    if getattr(args, "store", None) is not None:
-        return Store(args.store)
-    return Store(resolve_root(_config(args).get("store")))
-
-
-def _checked_env(env: str, known: list[str], args: argparse.Namespace, what: str) -> str:
-    """`--env` must be one the config has (for `what`); the error lists them."""
-    if env not in known:
-        sources = " + ".join([getattr(args, "config", "config.yaml"), *args.configfile])
-        raise ArcbenchError(f"--env '{env}': expected one of {sorted(known)} ({what} in {sources})")
-    return env
-
-
 def cmd_put(args: argparse.Namespace) -> int:
-    store = _store(args)
+    store = resolved_store(args)
     for path in args.files:
         print(f"{store.put_file(path)}  {path}")
     return 0
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
-    store = _store(args)
+    store = resolved_store(args)
     report = verify_live(store)
     for name, actual, moved in report.objects.corrupt:
         print(f"CORRUPT {name}: bytes hash to {actual}; moved to {moved}", file=sys.stderr)
@@ -87,7 +49,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 
 def cmd_gc(args: argparse.Namespace) -> int:
-    store = _store(args)
+    store = resolved_store(args)
     doomed = gc(store, [Path(r) for r in args.roots], dry_run=not args.yes)
     verb = "removed" if args.yes else "would remove"
     for name in doomed:
@@ -97,7 +59,7 @@ def cmd_gc(args: argparse.Namespace) -> int:
 
 
 def cmd_ls(args: argparse.Namespace) -> int:
-    store = _store(args)
+    store = resolved_store(args)
     names: dict[str, set[str]] = {}
     for rec_sha, record in Records(store).latest():
         wildcards = " ".join(f"{k}={v}" for k, v in record["wildcards"].items())
@@ -112,7 +74,7 @@ def cmd_ls(args: argparse.Namespace) -> int:
 
 
 def cmd_prov(args: argparse.Namespace) -> int:
-    tree = lineage(_store(args), args.path)
+    tree = lineage(resolved_store(args), args.path)
     if args.json:
         print(json.dumps(tree, indent=2, sort_keys=True))
     elif args.dot:
@@ -133,7 +95,7 @@ def cmd_lock_issue(args: argparse.Namespace) -> int:
     if args.scale:
         config["scale"] = args.scale
     pools = config["scales"][config["scale"]]["pools"]
-    _checked_env(args.env, list(pools), args, f"the pools of scale {config['scale']}")
+    checked_env(args.env, list(pools), args, f"the pools of scale {config['scale']}")
     spec = spec_from_config(config, args.env, locks.LOCKED_SPLIT)
     anchors, candidates = make_pool(spec, config["seed"], env_settings(config, args.env))
     path = locks.issue(
@@ -152,10 +114,10 @@ def cmd_audit(args: argparse.Namespace) -> int:
     from arcbench.infra.atomicio import atomic_write_bytes
     from arcbench.report.writers import to_csv
 
-    config = _config(args)
+    config = resolved_config(args)
     if "scales" in config:
         pools = config["scales"][config.get("scale", "default")]["pools"]
-        _checked_env(args.env, list(pools), args, "the pools of the configured scale")
+        checked_env(args.env, list(pools), args, "the pools of the configured scale")
     out = Path(args.out or Path(args.scores).with_suffix(".audit.csv").name)
     if out.exists() and not args.force:
         raise ArcbenchError(f"{out}: exists; pass --force to overwrite it, or --out another file")
@@ -208,13 +170,13 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from arcbench.planning.study import replay_stored
     from arcbench.pools.candidates import env_settings
 
-    config = _config(args)
+    config = resolved_config(args)
     study_envs = {"masking": "closed_loop", "cadence": "cadence", "gap": "gap"}[args.study]
     if study_envs == "cadence":
         known = list(config["scales"][config.get("scale", "default")]["cadence"]["episodes"])
     else:
         known = list(config[study_envs]["envs"])
-    _checked_env(args.env, known, args, f"the envs of the {args.study} study")
+    checked_env(args.env, known, args, f"the envs of the {args.study} study")
     where = {"env": args.env, "model": args.model, "planner": args.planner}  # planner: gap only
     prefix = "" if args.study == "masking" else f"{args.study}_"
     episodes = tables.read("episodes", layout.path(f"{prefix}episodes", args.results, **where))
@@ -249,35 +211,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _options(
-    parser: argparse.ArgumentParser, what: str = "for `store:`"
-) -> argparse.ArgumentParser:
-    """The options every command that resolves the store or reads config takes, after its name
-    as well as before: `--store`, `--config` and repeatable `--configfile` overlays."""
-    parser.add_argument(
-        "--store", default=argparse.SUPPRESS, help="store root (overrides the config's `store:`)"
-    )
-    parser.add_argument("--config", default="config.yaml", help=f"the workflow config ({what})")
-    parser.add_argument(
-        "--configfile",
-        action="append",
-        default=[],
-        help="an overlay merged over --config, in order, as snakemake --configfile (repeatable)",
-    )
-    return parser
-
-
 def _store_commands(sub: Any) -> None:
     store = sub.add_parser("store", help="content-addressed artifact store").add_subparsers(
         dest="action", required=True
     )
-    put = _options(store.add_parser("put", help="put files into the store, print their sha256"))
+    put = common_options(
+        store.add_parser("put", help="put files into the store, print their sha256")
+    )
     put.add_argument("files", nargs="+")
     put.set_defaults(func=cmd_put)
-    _options(
+    common_options(
         store.add_parser("verify", help="re-hash every object; quarantine and report corrupt ones")
     ).set_defaults(func=cmd_verify)
-    gcp = _options(
+    gcp = common_options(
         store.add_parser("gc", help="remove objects outside the lineage of the current results")
     )
     gcp.add_argument("--yes", action="store_true", help="really delete (default: dry run)")
@@ -288,13 +234,13 @@ def _store_commands(sub: Any) -> None:
         help="folders whose files are kept, with their lineage",
     )
     gcp.set_defaults(func=cmd_gc)
-    _options(
+    common_options(
         store.add_parser("ls", help="list objects with size and the paths that produced them")
     ).set_defaults(func=cmd_ls)
 
 
 def _prov_command(sub: Any) -> None:
-    prov = _options(
+    prov = common_options(
         sub.add_parser("prov", help="lineage of a workflow artifact back to its sources")
     )
     prov.add_argument("path")
@@ -316,13 +262,13 @@ def _lock_commands(sub: Any) -> None:
     issue.add_argument(
         "--reason", required=True, help="why the lock is issued or changed (recorded in the lock)"
     )
-    _options(issue, "for the pools and `locks:`")
+    common_options(issue, "for the pools and `locks:`")
     issue.add_argument("--locks", help="lock folder (default: config `locks:`)")
     issue.set_defaults(func=cmd_lock_issue)
 
 
 def _audit_command(sub: Any) -> None:
-    aud = _options(
+    aud = common_options(
         sub.add_parser(
             "audit", help="audit your own score table against a stored pool's candidates and costs"
         ),
@@ -343,7 +289,7 @@ def _audit_command(sub: Any) -> None:
 
 
 def _replay_command(sub: Any) -> None:
-    rep = _options(
+    rep = common_options(
         sub.add_parser("replay", help="re-execute stored closed-loop episodes in the simulator"),
         "for the envs and the simulator settings",
     )
@@ -361,7 +307,7 @@ def cmd_estimate(args: argparse.Namespace) -> int:
     from arcbench.scale_estimate import estimate
     from arcbench.timings import measured_jobs
 
-    config = _config(args)
+    config = resolved_config(args)
     if "scales" not in config:
         raise ArcbenchError(f"{args.config}: no 'scales' key (the scales' counts are needed)")
     scales = config["scales"]
@@ -370,7 +316,7 @@ def cmd_estimate(args: argparse.Namespace) -> int:
             raise ArcbenchError(
                 f"{args.config}: key 'scales': expected a scale named '{name}', got {sorted(scales)}"
             )
-    store = _store(args)
+    store = resolved_store(args)
     jobs = measured_jobs(Records(store), Path("."))
     if not jobs:
         raise ArcbenchError(f"{store.root}: no run records to estimate from (run first)")
@@ -394,7 +340,7 @@ def cmd_estimate(args: argparse.Namespace) -> int:
 
 
 def _estimate_command(sub: Any) -> None:
-    est = _options(
+    est = common_options(
         sub.add_parser(
             "estimate", help="each rule's time at another scale, from this run's records"
         ),
@@ -408,7 +354,7 @@ def _estimate_command(sub: Any) -> None:
 def cmd_timings(args: argparse.Namespace) -> int:
     from arcbench.timings import format_timings, measured_jobs, rule_timings
 
-    store = _store(args)
+    store = resolved_store(args)
     rows = rule_timings(measured_jobs(Records(store), Path(args.workdir)))
     if not rows:
         raise ArcbenchError(f"{store.root}: no run records to time (run the workflow first)")
@@ -420,7 +366,7 @@ def cmd_timings(args: argparse.Namespace) -> int:
 
 
 def _timings_command(sub: Any) -> None:
-    tim = _options(
+    tim = common_options(
         sub.add_parser(
             "timings",
             help="per rule: jobs, wall and CPU seconds, peak memory (run records, benchmark files)",

@@ -23,4 +23,11 @@ def test_the_cluster_runs_from_its_private_config_and_key(slurm_cluster: SlurmCl
     assert os.environ["SLURM_CONF"] == conf  # the session's clients read it too
     ping = subprocess.run(["scontrol", "ping"], capture_output=True, text=True, timeout=30)
     assert "UP" in ping.stdout, ping.stdout + ping.stderr
+    # a job step whose environment lost SLURM_CONF (as Snakemake's drops it) still reaches it
+    step = subprocess.run(
+        ["sbatch", "--wait", "--parsable", "--wrap", "env -u SLURM_CONF srun true",
+         "--output", str(slurm_cluster.state / "step.log")],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert step.returncode == 0, step.stderr + (slurm_cluster.state / "step.log").read_text()
     assert tree_state() == slurm_cluster.system_config_before  # /etc/slurm, /etc/munge untouched
