@@ -59,6 +59,13 @@ def _rendered(driver, kind: str, source: Path) -> None:
             with source.open() as f:
                 assert len(rows) == sum(1 for _ in csv.reader(f)) - 1 > 0
             assert rows[0].is_displayed() and rows[0].size["height"] > 0
+        elif kind == "text":  # the summary: one table per paper item, every data row shown
+            lines = source.read_text().splitlines()
+            tables = sum(a.startswith("|---") for a in lines)
+            rows = driver.find_elements(By.CSS_SELECTOR, "div.summary table.arc tbody tr")
+            assert len(driver.find_elements(By.CSS_SELECTOR, "div.summary table.arc")) == tables > 0
+            assert len(rows) == sum(a.startswith("|") for a in lines) - 2 * tables
+            assert rows[0].is_displayed() and rows[0].size["height"] > 0
         else:
             img = driver.find_element(By.CSS_SELECTOR, "img.figure")
             assert img.get_property("naturalWidth") > 0 and img.size["width"] > 0
@@ -85,10 +92,14 @@ def test_every_result_of_the_report_renders_in_a_browser(smoke: Workflow, browse
                 _open(browser, report, section, subsection)
                 browser.find_elements(By.CSS_SELECTOR, 'a[iconname="eye"]')[i].click()
                 time.sleep(0.3)
-                source = smoke.workdir / (
-                    "results/tables" if page.kind == "table" else "results/figures"
+                source = (
+                    smoke.workdir
+                    / {
+                        "table": f"results/tables/{page.name}.csv",
+                        "figure": f"results/figures/{page.name}.png",
+                        "text": "results/summary.md",
+                    }[page.kind]
                 )
-                source = source / f"{page.name}.{'csv' if page.kind == 'table' else 'png'}"
                 _rendered(browser, page.kind, source)
                 browser.save_screenshot(str(shots / f"{page.page}.png"))
                 seen.add(page)

@@ -1,5 +1,5 @@
-"""The HTML report's result pages: each table's rows or figure's image, its caption, and where it
-came from (rows and provenance: arcbench.report.html_pages)."""
+"""The HTML report's result pages: each table's rows, figure's image or the summary's text, its
+caption, and where it came from (rows and provenance: arcbench.report.html_pages)."""
 
 from pathlib import Path
 
@@ -11,8 +11,10 @@ with job(snakemake) as j:
         data = Path(item["source"]).read_bytes()
         if item["kind"] == "table":
             body = html_pages.table_html(data)
-        else:
+        elif item["kind"] == "figure":
             body = html_pages.figure_html(data, item["title"])
+        else:
+            body = html_pages.summary_html(data)
         caption = html_pages.caption_text(Path(item["caption"]), snakemake.params.runs)
         prov = html_pages.provenance(j.store, item["source"])
         page = html_pages.page(item["title"], caption, body, item["source"], prov)

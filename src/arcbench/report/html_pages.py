@@ -49,6 +49,49 @@ def table_html(csv_bytes: bytes) -> str:
     return f'<table class="arc" data-rows="{len(rows) - 1}"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
 
 
+def _inline(text: str) -> str:
+    """Escaped text with `code` spans as <code>."""
+    parts = html.escape(text).split("`")
+    return "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts))
+
+
+def summary_html(markdown: bytes) -> str:
+    """`results/summary.md` as HTML: its headings, bullet lists, pipe tables and paragraphs
+    (the subset `arcbench.report.summary` writes; no Markdown library is needed for it)."""
+    out, table, items = [], [], []
+
+    def flush() -> None:
+        if items:
+            out.append("<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in items) + "</ul>")
+            items.clear()
+        if table:
+            cells = [[c.strip() for c in row.strip("|").split("|")] for row in table]
+            rows = [r for r in cells[1:] if not all(set(c) <= set("-: ") for c in r)]
+            head = "".join(f"<th>{_inline(c)}</th>" for c in cells[0])
+            body = "".join(
+                "<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in row) + "</tr>" for row in rows
+            )
+            out.append(
+                f'<table class="arc"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+            )
+            table.clear()
+
+    for line in markdown.decode().splitlines():
+        if line.startswith("|"):
+            table.append(line)
+            continue
+        flush()
+        if line.startswith("#"):
+            level = min(len(line) - len(line.lstrip("#")) + 1, 6)  # the page's h2 is the title
+            out.append(f"<h{level}>{_inline(line.lstrip('#').strip())}</h{level}>")
+        elif line.startswith("- "):
+            items.append(line[2:])
+        elif line.strip():
+            out.append(f"<p>{_inline(line)}</p>")
+    flush()
+    return f'<div class="summary">{"".join(out)}</div>'
+
+
 def figure_html(png: bytes, alt: str) -> str:
     """A PNG inlined as a data URI, so the page needs no other file."""
     data = base64.b64encode(png).decode()

@@ -134,6 +134,7 @@ NOTES: dict[str, Callable[[Config], str]] = {
     "data_stats_comparison": lambda c: "the offline datasets of this scale",
     "plugin_audits": _scored,
     "paper_comparison": lambda c: f"{_models(c)}; every count as on the other pages",
+    "summary": lambda c: f"{_models(c)}; every count as on the other pages",
 }
 
 

@@ -1,7 +1,7 @@
 """Where each table and figure sits in the HTML report: the paper's sections, in order.
 
-One entry per result page (`results/report/pages/{page}.html`): a table (`results/tables/`) or
-a figure (`results/figures/*.png`), its report category (the paper's section) and
+One entry per result page (`results/report/pages/{page}.html`): a table (`results/tables/`), a
+figure (`results/figures/*.png`) or the text of `results/summary.md`, its report category (the paper's section) and
 subcategory, and its caption file (`workflow/report/{page}.rst`, the paper's caption where the
 paper has the item). Pure Python: the workflow reads it while building the DAG.
 """
@@ -19,7 +19,7 @@ CONTROLS = "Controls, plug-ins and the paper comparison"
 @dataclass(frozen=True)
 class Page:
     name: str  # the table's or figure's name
-    kind: str  # table | figure
+    kind: str  # table | figure | text (results/summary.md)
     section: str  # report category
     subsection: str  # report subcategory
 
@@ -32,7 +32,7 @@ class Page:
     @property
     def page(self) -> str:
         """The page's (and its caption file's) name: figures are prefixed."""
-        return self.name if self.kind == "table" else f"figure_{self.name}"
+        return f"figure_{self.name}" if self.kind == "figure" else self.name
 
 
 PAGES = (
@@ -61,4 +61,5 @@ PAGES = (
     Page("data_stats_comparison", "table", CONTROLS, "Dataset statistics"),
     Page("plugin_audits", "table", CONTROLS, "Plug-ins"),
     Page("paper_comparison", "table", CONTROLS, "Paper comparison"),
+    Page("summary", "text", CONTROLS, "Paper comparison"),
 )

@@ -2,12 +2,12 @@
 
 
 def report_items():
-    """(page, source file) of every report page whose table or figure this run builds, in the
-    paper's order (arcbench.report.sections)."""
+    """(page, source file) of every report page whose table, figure or summary this run builds,
+    in the paper's order (arcbench.report.sections)."""
     built = set(all_targets())
     items = []
     for page in PAGES:
-        kind = "table_csv" if page.kind == "table" else "figure_png"
+        kind = {"table": "table_csv", "figure": "figure_png", "text": "summary"}[page.kind]
         source = path(kind, **{page.kind: page.name})
         if source in built:
             items.append((page, source))
