@@ -7,7 +7,9 @@ def report_items():
     built = set(all_targets())
     items = []
     for page in PAGES:
-        kind = {"table": "table_csv", "figure": "figure_png", "text": "summary"}[page.kind]
+        kind = {"table": "table_csv", "figure": "figure_png", "text": "summary"}[
+            page.kind
+        ]
         source = path(kind, **{page.kind: page.name})
         if source in built:
             items.append((page, source))
