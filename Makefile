@@ -5,7 +5,8 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 TARGET ?= results/tables/official_audits.csv
-PIP_QUIET := --quiet --quiet --disable-pip-version-check --no-input # -qq: errors only (a failure still shows pip's message)
+# -qq: errors only (a failed install still shows pip's message)
+PIP_QUIET := --quiet --quiet --disable-pip-version-check --no-input
 
 .PHONY: help run smoke test bench lock lint venv sysdeps sysdeps-test report
 

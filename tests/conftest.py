@@ -48,6 +48,17 @@ def copy_repo(dest: Path) -> Path:
     return dest
 
 
+def run_record(rule: str, wildcards: dict[str, str], seconds: int) -> dict:
+    """A minimal run record of a job that took `seconds` (the timings' and estimates' input)."""
+    return {
+        "rule": rule,
+        "wildcards": wildcards,
+        "start": "2026-01-01T10:00:00+00:00",
+        "end": f"2026-01-01T10:{seconds // 60:02d}:{seconds % 60:02d}+00:00",
+        "outputs": [],
+    }
+
+
 @dataclass
 class Workflow:
     """A working directory with its own store and config overlay, running a given repo copy."""

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import run_record
 
 from arcbench.cli import main
 from arcbench.infra.config import per_env
@@ -16,24 +17,14 @@ REPO = Path(__file__).resolve().parents[1]
 SCALES = yaml.safe_load((REPO / "config.yaml").read_text())["scales"]
 
 
-def _record(rule: str, wildcards: dict[str, str], seconds: int) -> dict:
-    return {
-        "rule": rule,
-        "wildcards": wildcards,
-        "start": "2026-12-16T10:00:00+00:00",
-        "end": f"2026-12-16T10:{seconds // 60:02d}:{seconds % 60:02d}+00:00",
-        "outputs": [],
-    }
-
-
 @pytest.fixture
 def run(tmp_path: Path) -> tuple[Records, Path]:
     records = Records(Store(tmp_path / "store"))
-    records.save(_record("score", {"env": "pusht", "split": "test", "model": "local"}, 10))
-    records.save(_record("official_audits", {}, 2))
+    records.save(run_record("score", {"env": "pusht", "split": "test", "model": "local"}, 10))
+    records.save(run_record("official_audits", {}, 2))
     for epochs, seconds in ((1, 4), (2, 8)):
         wildcards = {"env": "pusht", "variant": "local", "epochs": str(epochs)}
-        records.save(_record("train_predictor_epochs", wildcards, seconds))
+        records.save(run_record("train_predictor_epochs", wildcards, seconds))
     bench = tmp_path / "benchmarks" / "score" / "pusht" / "test" / "local.tsv"
     bench.parent.mkdir(parents=True)
     bench.write_text("s\tmax_rss\n10.0\t512.5\n")
@@ -71,7 +62,7 @@ def test_a_studys_seed_jobs_scale_to_the_target_studys_episode_runs(tmp_path: Pa
     for i, seed in enumerate(cl["seeds"]):
         runs = cl["episodes"]["wall"] * len(cl["sweep_ks"] if i == 0 else cl["confirm_ks"])
         wildcards = {"env": "wall", "model": "local", "seed": str(seed)}
-        records.save(_record("masking_episodes", wildcards, 2 * runs))  # 2 s a run
+        records.save(run_record("masking_episodes", wildcards, 2 * runs))  # 2 s a run
     (row,) = estimate(measured_jobs(records, tmp_path), default, paper)
     target = paper["closed_loop"]
     runs = target["episodes"]["wall"] * (

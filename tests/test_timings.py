@@ -6,21 +6,12 @@ import json
 from pathlib import Path
 
 import pytest
+from conftest import run_record
 
 from arcbench.cli import main
 from arcbench.infra.records import Records
 from arcbench.infra.store import Store
 from arcbench.timings import measured_jobs, rule_timings
-
-
-def _record(rule: str, wildcards: dict[str, str], seconds: int) -> dict:
-    return {
-        "rule": rule,
-        "wildcards": wildcards,
-        "start": "2026-01-01T10:00:00+00:00",
-        "end": f"2026-01-01T10:{seconds // 60:02d}:{seconds % 60:02d}+00:00",
-        "outputs": [],
-    }
 
 
 def _bench(workdir: Path, relative: str, cpu: str, rss: str) -> None:
@@ -35,9 +26,9 @@ def run(tmp_path: Path) -> tuple[Store, Path]:
     records = Records(store)
     for seed, seconds in (("100", 30), ("101", 50)):
         wildcards = {"env": "wall", "model": "lewm", "seed": seed}
-        records.save(_record("masking_episodes", wildcards, seconds))
-    records.save(_record("score", {"env": "wall", "split": "test", "model": "local"}, 70))
-    records.save(_record("official_audits", {}, 2))
+        records.save(run_record("masking_episodes", wildcards, seconds))
+    records.save(run_record("score", {"env": "wall", "split": "test", "model": "local"}, 70))
+    records.save(run_record("official_audits", {}, 2))
     _bench(tmp_path, "masking_episodes/wall/lewm/seed100.tsv", "25.5", "300")
     _bench(tmp_path, "masking_episodes/wall/lewm/seed101.tsv", "40.0", "420.5")
     _bench(tmp_path, "score/wall/test/local.tsv", "60.0", "700")

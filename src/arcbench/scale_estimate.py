@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from arcbench.infra.config import per_env, swept_epochs
-from arcbench.timings import Job
+from arcbench.timings import Job, by_rule
 
 Counts = dict[str, Any]
 Units = Callable[[Counts, dict[str, str]], float]
@@ -116,11 +116,8 @@ def estimate(jobs: list[Job], measured: Counts, target: Counts) -> list[RuleEsti
     """Per rule: the measured seconds scaled job by job to the target counts. The undertraining
     sweep's predictors (one job per epoch count, a list that differs per scale) are scaled by
     their per-epoch time and summed over the target's epoch counts, less each env's own."""
-    by_rule: dict[str, list[Job]] = {}
-    for job in jobs:
-        by_rule.setdefault(job.rule, []).append(job)
     out = []
-    for rule, rule_jobs in sorted(by_rule.items()):
+    for rule, rule_jobs in by_rule(jobs).items():
         units = UNITS.get(rule)
         if rule == "train_predictor_epochs":
             estimated = _sweep_estimate(rule_jobs, measured, target)

@@ -97,13 +97,18 @@ def measured_jobs(records: Records, workdir: Path) -> list[Job]:
     return jobs
 
 
+def by_rule(jobs: list[Job]) -> dict[str, list[Job]]:
+    """The jobs grouped by rule, rules sorted by name."""
+    groups: dict[str, list[Job]] = {}
+    for job in jobs:
+        groups.setdefault(job.rule, []).append(job)
+    return dict(sorted(groups.items()))
+
+
 def rule_timings(jobs: list[Job]) -> list[RuleTiming]:
     """Per rule, most wall time first."""
-    by_rule: dict[str, list[Job]] = {}
-    for job in jobs:
-        by_rule.setdefault(job.rule, []).append(job)
     rows = []
-    for rule, group in by_rule.items():
+    for rule, group in by_rule(jobs).items():
         cpu = [j.cpu_s for j in group if j.cpu_s is not None]
         rss = [j.max_rss_mb for j in group if j.max_rss_mb is not None]
         rows.append(
