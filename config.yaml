@@ -15,7 +15,10 @@ threads:
   fetch: 1
   datasets: 1
   candidates: 1
-  costs: 2 # forked workers (arcbench.pools.execution): the simulators step on one core
+  # forked workers (arcbench.pools.execution; the bytes do not depend on how many). One: a
+  # two-worker job waits for both cores, so the main job's MetaWorld costs sat behind its
+  # predictor's training on the critical path; on one core it runs beside the training.
+  costs: 1
   # Training on 1 thread, two jobs side by side: at these widths a second torch thread gives
   # 1.38x (predictor step 0.687 -> 0.498 s) and two 1-thread jobs together 1.31x the steps/s of
   # one 2-thread job (encoder 1.33x) in isolation; in the main job, where they share memory

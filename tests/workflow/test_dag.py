@@ -513,8 +513,9 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
 ) -> None:
     """Same config and seed in a fresh working directory, under `--cores 1` where the smoke build
     had 2: every file the rebuild writes under results/ has the smoke build's bytes - pools and
-    costs (executed by the config's 2 workers, not Snakemake's 1 core), datasets, models, scores
-    and the leakage audit (no run-record hashes or times in it). Run records may differ."""
+    costs (here executed by 2 workers where the smoke build had the config's 1, on Snakemake's 1
+    core: the worker count never changes a cost), datasets, models, scores and the leakage audit
+    (no run-record hashes or times in it). Run records may differ."""
     targets = [
         "results/candidates/wall/test/costs.parquet",
         "results/candidates/pusht/test/costs.parquet",
@@ -522,7 +523,11 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
         "results/datasets/pointmaze/data.npz",
         "results/audits/leakage/local/wall.json",
     ]
-    wf = Workflow(repo=smoke.repo, workdir=tmp_path / "again", overlay=smoke.overlay)
+    overlay = {
+        **smoke.overlay,
+        "threads": {**load_yaml(smoke.repo / "config.yaml")["threads"], "costs": 2},
+    }
+    wf = Workflow(repo=smoke.repo, workdir=tmp_path / "again", overlay=overlay)
     wf.workdir.mkdir()
     wf.snakemake(*targets, "--cores", "1")
     produced = sorted(

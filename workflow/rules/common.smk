@@ -48,6 +48,12 @@ if Path(arcbench.__file__).resolve().parent != (REPO / "src" / "arcbench").resol
 # --gpus=1; a local run limits them with --resources gpu=N), none on the CPU.
 GPUS = 1 if config.get("device") == "cuda" else 0
 
+# Scheduling: the model chains (dataset, encoder, predictor; the end-to-end JEPA's dataset and
+# training) are the longest paths of every DAG - the main job's MetaWorld chain is most of its
+# wall time - so their jobs start first whenever a core is free, and pools, costs and scores fill
+# the other core around them. Priorities order jobs only; no result depends on them.
+CHAIN_PRIORITY = 10
+
 # The envs of the encoder-swap and undertraining controls (the paper's Push-T and MetaWorld).
 VARIANT_ENVS = ["pusht", "metaworld"]
 

@@ -13,6 +13,7 @@ rule dataset:
         "logs/dataset/{env}.log",
     benchmark:
         "benchmarks/dataset/{env}.tsv"
+    priority: CHAIN_PRIORITY
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["datasets"]

@@ -14,6 +14,7 @@ rule lewm_dataset:
         "logs/lewm_dataset/{env}.log",
     benchmark:
         "benchmarks/lewm_dataset/{env}.tsv"
+    priority: CHAIN_PRIORITY
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["datasets"]
@@ -39,6 +40,7 @@ rule train_lewm:
         "logs/train_lewm/{env}.log",
     benchmark:
         "benchmarks/train_lewm/{env}.tsv"
+    priority: CHAIN_PRIORITY
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]

@@ -16,6 +16,7 @@ rule train_encoder:
         "logs/train_encoder/{env}/{variant}.log",
     benchmark:
         "benchmarks/train_encoder/{env}/{variant}.tsv"
+    priority: CHAIN_PRIORITY
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]
@@ -40,6 +41,7 @@ rule train_predictor:
         "logs/train_predictor/{env}/{variant}.log",
     benchmark:
         "benchmarks/train_predictor/{env}/{variant}.tsv"
+    priority: CHAIN_PRIORITY
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]
@@ -73,6 +75,7 @@ rule train_swap_predictor:
         "logs/train_swap_predictor/{env}/{backbone}.log",
     benchmark:
         "benchmarks/train_swap_predictor/{env}/{backbone}.tsv"
+    priority: CHAIN_PRIORITY
     conda:
         "../envs/arcbench.yaml"
     threads: config["threads"]["train"]

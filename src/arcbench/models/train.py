@@ -260,7 +260,9 @@ def _window_loss(
     rollout_steps: int,
 ) -> torch.Tensor:
     """Loss of one batch of windows: visual + proprio-feature MSE of the teacher-forced outputs,
-    then of each rollout step fed its own predictions (proprio targets detached).
+    then of each rollout step fed its own predictions (proprio targets detached). A rollout
+    step's loss reads only its last frame, so it is computed `last_only`: the same outputs, and
+    its last block skips the other frames' residual and MLP (30% of that call's time).
 
     z [B, span+1, N, E] frozen latents, p [B, span+1, N, P] proprio features, a [B, span, A].
     """
@@ -272,8 +274,7 @@ def _window_loss(
     for r in range(1, rollout_steps):
         ctx_v = torch.cat([ctx_v[:, 1:], last_v], dim=1)
         ctx_p = torch.cat([ctx_p[:, 1:], last_p], dim=1)
-        roll_v, roll_p = predictor(ctx_v, a[:, r : r + hist], ctx_p)
-        last_v, last_p = roll_v[:, -1:], roll_p[:, -1:]
+        last_v, last_p = predictor(ctx_v, a[:, r : r + hist], ctx_p, last_only=True)
         loss = (
             loss
             + F.mse_loss(last_v[:, 0], z[:, hist + r])
