@@ -286,13 +286,15 @@ def smoke(
 def dag_builds_after_the_smoke_build(
     request: pytest.FixtureRequest, smoke_wanted: bool, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
-    """Under xdist, a DAG test with a build of its own (tests/workflow, no `smoke`) starts once
-    the smoke build has ended. Both are CPU-bound: run beside it they slow the build that every
-    smoke test waits for, while after it they fill the core that the smoke tests, one after
-    another on the other worker, leave idle."""
+    """Under xdist, a DAG test with a build of its own (tests/workflow, no `smoke`), or another
+    test marked `after_smoke_build` (a fresh venv's install), starts once the smoke build has
+    ended. Both are CPU-bound: run beside it they slow the build that every smoke test waits
+    for, while after it they fill the core that the smoke tests, one after another on the
+    other worker, leave idle."""
     if not in_xdist_worker() or any(n in request.fixturenames for n in SERIAL_FIXTURES):
         return  # one process runs in order; the serial group is the build's own worker
-    if not request.node.path.is_relative_to(WORKFLOW_TESTS):
+    heavy = request.node.get_closest_marker("after_smoke_build") is not None
+    if not (heavy or request.node.path.is_relative_to(WORKFLOW_TESTS)):
         return
     if not smoke_wanted:
         return  # no smoke test selected: no build to wait for

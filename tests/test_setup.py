@@ -41,6 +41,9 @@ def _base_python() -> str:
     return getattr(sys, "_base_executable", sys.executable)
 
 
+# Installing every dependency into a fresh venv is minutes of CPU: run beside the smoke build it
+# delays every smoke test, after it it fills the core the serial smoke tests leave idle.
+@pytest.mark.after_smoke_build
 def test_pip_install_of_the_checkout_gives_a_working_package(tmp_path: Path) -> None:
     source = _copy(tmp_path / "checkout", PACKAGE)
     venv = tmp_path / "venv"
