@@ -66,12 +66,13 @@ def _predictor(config: dict) -> Callable[[], object]:
     trajectories, frames = STEPS * lm["predictor_batch"], span + 1  # one window per trajectory
     rng = np.random.default_rng(0)
     latents = rng.standard_normal((trajectories, frames, grid * grid, enc["embed_dim"]))
-    prop = rng.standard_normal((trajectories, frames, proprio)).astype(np.float32)
+    prop = rng.standard_normal((trajectories, frames, proprio))
     actions = rng.standard_normal((trajectories, frames - 1, FRAMESKIP * action))
+    latents, prop, actions = (x.astype(np.float32) for x in (latents, prop, actions))
 
     def steps() -> object:
         return train_predictor(
-            latents.astype(np.float32), prop, actions.astype(np.float32),
+            latents, prop, actions,
             AdaLNPredictor(arch), ProprioEncoder(proprio, arch.proprio_emb_dim),
             1, lm["predictor_batch"], lm["predictor_lr"], 0, lm["hist"], lm["rollout_steps"],
         )  # fmt: skip

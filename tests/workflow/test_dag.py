@@ -523,10 +523,7 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
         "results/datasets/pointmaze/data.npz",
         "results/audits/leakage/local/wall.json",
     ]
-    overlay = {
-        **smoke.overlay,
-        "threads": {**load_yaml(smoke.repo / "config.yaml")["threads"], "costs": 2},
-    }
+    overlay = {**smoke.overlay, "threads": {"costs": 2}}  # merged into config.yaml's threads
     wf = Workflow(repo=smoke.repo, workdir=tmp_path / "again", overlay=overlay)
     wf.workdir.mkdir()
     wf.snakemake(*targets, "--cores", "1")
