@@ -4,12 +4,15 @@ A throwaway workflow of N no-op jobs, each a `script:` rule whose body is `arcbe
 record and one empty output (what every rule of the DAG pays before its work), is run at
 `--cores 1` for two values of N; the slope (seconds per job) excludes Snakemake's start and DAG
 build, which a run pays once. A traced variant (`trace: True`, as the score jobs) adds strace's
-re-execution. The raw limit is one bare interpreter start (`python -c pass`): no job can cost
-less than the process it runs in. Rows are in jobs/s, so the ratio is raw start / job cost.
+re-execution. The throwaway workflow carries the workflow's own Snakemake defaults
+(`profiles/default`: its job selector), so a job costs what it costs in the DAG. The raw limit
+is one bare interpreter start (`python -c pass`): no job can cost less than the process it runs
+in. Rows are in jobs/s, so the ratio is raw start / job cost.
 """
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -18,6 +21,7 @@ from pathlib import Path
 
 from bench.timing import best_rate
 
+PROFILES = Path(__file__).resolve().parents[1] / "profiles"
 SMALL, LARGE = 1, 9  # jobs per run; the slope between them is the per-job cost
 
 SNAKEFILE = """
@@ -48,6 +52,7 @@ def _run(folder: Path, jobs: int, trace: bool) -> float:
     work.mkdir(parents=True)
     (work / "Snakefile").write_text(SNAKEFILE.format(jobs=jobs, trace=trace))
     (work / "noop.py").write_text(SCRIPT)
+    shutil.copytree(PROFILES, work / "profiles")
     snakemake = Path(sys.executable).parent / "snakemake"
     command = [str(snakemake), "--cores", "1", "--quiet", "--config", f"store={work / 'store'}"]
     start = time.perf_counter()

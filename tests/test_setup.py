@@ -53,9 +53,12 @@ def test_pip_install_of_the_checkout_gives_a_working_package(tmp_path: Path) -> 
         line for line in (REPO / "environment.lock").read_text().splitlines()
         if line.startswith("torch==")
     )  # fmt: skip
-    done = _run(pip, "install", "--quiet", "--no-deps", torch_pin)
+    # --no-compile: pip's bytecode pass over every dependency (torch's thousands of modules) is
+    # much of the install's CPU and no part of what is tested (a module that does not compile
+    # does not fail an install either: pip only warns).
+    done = _run(pip, "install", "--quiet", "--no-compile", "--no-deps", torch_pin)
     assert done.returncode == 0, done.stderr
-    done = _run(pip, "install", "--quiet", source)
+    done = _run(pip, "install", "--quiet", "--no-compile", source)
     assert done.returncode == 0, done.stderr
     python = venv / "bin" / "python"
     modules = sorted(
