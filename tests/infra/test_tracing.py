@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 from pathlib import Path
@@ -32,6 +33,25 @@ def test_read_opens_keeps_reads_before_the_marker(tmp_path: Path) -> None:
         "/w/results/candidates/wall/test/anchors.parquet",  # once, though opened twice
         "/w/results/models/wall/dinov2/encoder.pth",  # from the resumed line
     ]  # writes, directories, failures, deleted files and opens after the marker are not reads
+
+
+def test_a_module_read_from_its_cache_or_its_source_is_the_same_read(tmp_path: Path) -> None:
+    """A valid `.pyc` is read alone, a stale one beside its source, no cache means the source
+    only: three runs of one job that left different caches behind see the same files."""
+    source = tmp_path / "pkg" / "m.py"
+    source.parent.mkdir()
+    source.write_text("X = 1\n")
+    cache = Path(importlib.util.cache_from_source(str(source)))
+    orphan = tmp_path / "other" / "__pycache__" / "gone.cpython-311.pyc"  # no source: kept
+    line = '101 openat(AT_FDCWD</w>, "f", O_RDONLY|O_CLOEXEC) = 3<{}>\n'
+    marker = f'101 openat(AT_FDCWD</w>, "{tracing.MARKER}", O_RDONLY) = -1 ENOENT\n'
+    runs = [[cache], [source, cache], [source]]
+    seen = []
+    for i, opened in enumerate(runs):
+        trace = tmp_path / f"run{i}.strace"
+        trace.write_text("".join(line.format(p) for p in [*opened, orphan]) + marker)
+        seen.append(tracing.read_opens(trace))
+    assert seen == [[str(source), str(orphan)]] * 3
 
 
 def test_read_opens_without_marker_is_an_error(tmp_path: Path, monkeypatch) -> None:

@@ -19,6 +19,7 @@ pools that synchronise through futexes much slower (torch scoring on 2 threads: 
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import os
 import re
 import shutil
@@ -102,8 +103,23 @@ def read_opens(trace: Path) -> list[str]:
             continue  # created by this very open (a temp file): it cannot hold anyone's bytes
         path = match.group("path")
         if not path.endswith(" (deleted)"):
-            seen.setdefault(path, None)
+            seen.setdefault(module_source(path), None)
     return list(seen)
+
+
+def module_source(path: str) -> str:
+    """The source file a bytecode cache file stands for (`pkg/__pycache__/m.cpython-311.pyc` ->
+    `pkg/m.py`, where that source exists), else the path itself. Whether the interpreter read a
+    module from its source, its `.pyc` or both (a stale cache) depends on what earlier runs left
+    behind, not on the job; naming the module by its source keeps the trace, and so the record
+    and the leakage audit, the same bytes either way."""
+    if not path.endswith(".pyc") or "__pycache__" not in path:
+        return path
+    try:
+        source = importlib.util.source_from_cache(path)
+    except ValueError:  # not a PEP 3147 cache name
+        return path
+    return source if os.path.isfile(source) else path
 
 
 # Where files a job may open without naming them in its policy live: the interpreter and its
