@@ -39,11 +39,10 @@ REPO_PARTS = (
 
 def compile_package(repo: Path) -> None:
     """Write the bytecode of `repo`'s package once, so that no job compiles it again. Every job
-    and Snakemake start imports `arcbench` afresh; where PYTHONDONTWRITEBYTECODE is set, none of
-    them may write a `.pyc`, and each would compile every module it imports again. Up-to-date
-    files are skipped; a module edited later is compiled again by the interpreter, which checks
-    each `.pyc` against its source's mtime and size (and the job trace names a module by its
-    source either way: `arcbench.infra.tracing.module_source`)."""
+    and Snakemake start imports `arcbench` afresh; where PYTHONDONTWRITEBYTECODE is set (as on
+    some CI machines) none of them may write a `.pyc`, and each would compile every module it
+    imports (0.1-0.5 s a job). Up-to-date files are skipped; a module edited later is compiled
+    again by the interpreter, which checks each `.pyc` against its source's mtime and size."""
     compileall.compile_dir(repo / "src", quiet=1)
 
 
@@ -303,23 +302,33 @@ def smoke(
             build.stop()
 
 
+# Once the smoke build is under way, the other xdist worker's tests run at this niceness: the
+# build and then the smoke tests, one after another, are the longest chain of the session, so
+# they get the cores first, and the other tests take what they leave. Niceness orders CPU time
+# only.
+OTHER_TESTS_NICENESS = 10
+
+
 @pytest.fixture(autouse=True)
-def dag_builds_after_the_smoke_build(
+def the_smoke_build_goes_first(
     request: pytest.FixtureRequest, smoke_wanted: bool, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
-    """Under xdist, a DAG test with a build of its own (tests/workflow, no `smoke`), or another
-    test marked `after_smoke_build` (a fresh venv's install), starts once the smoke build has
-    ended. Both are CPU-bound: run beside it they slow the build that every smoke test waits
-    for, while after it they fill the core that the smoke tests, one after another on the
-    other worker, leave idle."""
+    """Under xdist, the smoke build and the smoke tests have the CPU first. A test of the other
+    worker that starts while the build runs lowers that worker's priority for the rest of the
+    session (a process cannot raise it again), so its DAG tests also yield to the smoke tests. A DAG test with a build of its own (tests/workflow, no `smoke`), or
+    another test marked `after_smoke_build` (a fresh venv's install), starts once the build has
+    ended: they are CPU-bound, and after the build they fill the core that the smoke tests, one
+    after another on the other worker, leave idle."""
     if not in_xdist_worker() or any(n in request.fixturenames for n in SERIAL_FIXTURES):
         return  # one process runs in order; the serial group is the build's own worker
-    heavy = request.node.get_closest_marker("after_smoke_build") is not None
-    if not (heavy or request.node.path.is_relative_to(WORKFLOW_TESTS)):
-        return
     if not smoke_wanted:
         return  # no smoke test selected: no build to wait for
     done = shared_temp(tmp_path_factory) / SMOKE_DONE
+    if not done.exists() and os.nice(0) < OTHER_TESTS_NICENESS:
+        os.nice(OTHER_TESTS_NICENESS - os.nice(0))
+    heavy = request.node.get_closest_marker("after_smoke_build") is not None
+    if not (heavy or request.node.path.is_relative_to(WORKFLOW_TESTS)):
+        return
     deadline = time.monotonic() + 3600  # a worker that died mid-build must not hang the rest
     while not done.exists() and time.monotonic() < deadline:
         time.sleep(1.0)
