@@ -39,10 +39,11 @@ REPO_PARTS = (
 
 def compile_package(repo: Path) -> None:
     """Write the bytecode of `repo`'s package once, so that no job compiles it again. Every job
-    and Snakemake start imports `arcbench` afresh; where PYTHONDONTWRITEBYTECODE is set (as on
-    some CI machines) none of them may write a `.pyc`, and each would compile every module it
-    imports (0.1-0.5 s a job). Up-to-date files are skipped; a module edited later is compiled
-    again by the interpreter, which checks each `.pyc` against its source's mtime and size."""
+    and Snakemake start imports `arcbench` afresh; where PYTHONDONTWRITEBYTECODE is set, none of
+    them may write a `.pyc`, and each would compile every module it imports again. Up-to-date
+    files are skipped; a module edited later is compiled again by the interpreter, which checks
+    each `.pyc` against its source's mtime and size (and the job trace names a module by its
+    source either way: `arcbench.infra.tracing.module_source`)."""
     compileall.compile_dir(repo / "src", quiet=1)
 
 
