@@ -316,10 +316,11 @@ def the_smoke_build_goes_first(
 ) -> None:
     """Under xdist, the smoke build and the smoke tests have the CPU first. A test of the other
     worker that starts while the build runs lowers that worker's priority for the rest of the
-    session (a process cannot raise it again), so its DAG tests also yield to the smoke tests. A DAG test with a build of its own (tests/workflow, no `smoke`), or
-    another test marked `after_smoke_build` (a fresh venv's install), starts once the build has
-    ended: they are CPU-bound, and after the build they fill the core that the smoke tests, one
-    after another on the other worker, leave idle."""
+    session (a process cannot raise it again), so its DAG tests also yield to the smoke tests.
+    A DAG test with a build of its own (tests/workflow, no `smoke`), or another test marked
+    `after_smoke_build` (a fresh venv's install), starts once the build has ended: they are
+    CPU-bound, and after the build they fill the core that the smoke tests, one after another
+    on the other worker, leave idle."""
     if not in_xdist_worker() or any(n in request.fixturenames for n in SERIAL_FIXTURES):
         return  # one process runs in order; the serial group is the build's own worker
     if not smoke_wanted:
