@@ -326,8 +326,9 @@ def the_smoke_build_goes_first(
     if not smoke_wanted:
         return  # no smoke test selected: no build to wait for
     done = shared_temp(tmp_path_factory) / SMOKE_DONE
-    if not done.exists() and os.nice(0) < OTHER_TESTS_NICENESS:
-        os.nice(OTHER_TESTS_NICENESS - os.nice(0))
+    niceness = os.nice(0)  # an increment of 0 reads it
+    if not done.exists() and niceness < OTHER_TESTS_NICENESS:
+        os.nice(OTHER_TESTS_NICENESS - niceness)
     heavy = request.node.get_closest_marker("after_smoke_build") is not None
     if not (heavy or request.node.path.is_relative_to(WORKFLOW_TESTS)):
         return
