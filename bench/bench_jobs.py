@@ -4,7 +4,10 @@ A throwaway workflow of N no-op jobs, each a `script:` rule whose body is `arcbe
 record and one empty output (what every rule of the DAG pays before its work), is run at
 `--cores 1` for two values of N; the slope (seconds per job) excludes Snakemake's start and DAG
 build, which a run pays once. A traced variant (`trace: True`, as the score jobs) adds strace's
-re-execution. The throwaway workflow carries the workflow's own Snakemake defaults
+re-execution. A third variant imports what a closed-loop episode job imports before its body
+(torch, the simulators, the planner), against another raw limit: one fork of an interpreter that
+has already imported them, the least a job could cost if a warm process started each job (what
+a job server would save; see docs/performance.md). The throwaway workflow carries the workflow's own Snakemake defaults
 (`profiles/default`: its job selector), so a job costs what it costs in the DAG. The raw limit
 is one bare interpreter start (`python -c pass`): no job can cost less than the process it runs
 in. Rows are in jobs/s, so the ratio is raw start / job cost.
@@ -40,18 +43,37 @@ rule noop:
 """
 
 SCRIPT = """from arcbench.infra.job import job
-
+{imports}
 with job(snakemake) as j:
     j.write_bytes(snakemake.output[0], b"")
 """
+# What a closed-loop episode job (workflow/scripts/closed_loop_episodes.py) imports before its
+# body, with the simulators its envs load on first use.
+JOB_IMPORTS = """import metaworld, mujoco, pymunk
+from arcbench.envs.registry import make_env
+from arcbench.models.plugins import planning_model
+from arcbench.planning.study import StudySpec, run_study
+from arcbench.runtime import configure_torch
+"""
+FORKS = 20
+# Times FORKS forks of this warm interpreter; each child exits at once (`os._exit`).
+FORK_TIMER = """import os, time
+start = time.perf_counter()
+for _ in range({forks}):
+    pid = os.fork()
+    if pid == 0:
+        os._exit(0)
+    os.waitpid(pid, 0)
+print({forks} / (time.perf_counter() - start))
+"""
 
 
-def _run(folder: Path, jobs: int, trace: bool) -> float:
+def _run(folder: Path, jobs: int, trace: bool, imports: str) -> float:
     """Seconds of one Snakemake run of `jobs` no-op jobs on one core, from a clean folder."""
-    work = folder / f"{'traced' if trace else 'plain'}-{jobs}"
+    work = folder / f"{'traced' if trace else 'plain'}-{bool(imports)}-{jobs}"
     work.mkdir(parents=True)
     (work / "Snakefile").write_text(SNAKEFILE.format(jobs=jobs, trace=trace))
-    (work / "noop.py").write_text(SCRIPT)
+    (work / "noop.py").write_text(SCRIPT.format(imports=imports))
     shutil.copytree(PROFILES, work / "profiles")
     snakemake = Path(sys.executable).parent / "snakemake"
     command = [str(snakemake), "--cores", "1", "--quiet", "--config", f"store={work / 'store'}"]
@@ -60,12 +82,20 @@ def _run(folder: Path, jobs: int, trace: bool) -> float:
     return time.perf_counter() - start
 
 
-def _per_job(trace: bool) -> float:
+def _per_job(trace: bool, imports: str = "") -> float:
     """Seconds per extra job: the slope between a SMALL and a LARGE run (best of two each)."""
     with tempfile.TemporaryDirectory() as tmp:
-        small = min(_run(Path(tmp) / f"run{i}", SMALL, trace) for i in range(2))
-        large = min(_run(Path(tmp) / f"run{i}", LARGE, trace) for i in range(2))
+        small = min(_run(Path(tmp) / f"run{i}", SMALL, trace, imports) for i in range(2))
+        large = min(_run(Path(tmp) / f"run{i}", LARGE, trace, imports) for i in range(2))
     return (large - small) / (LARGE - SMALL)
+
+
+def _warm_fork_rate() -> float:
+    """Forks/s of an interpreter that has imported JOB_IMPORTS (best of three runs)."""
+    code = JOB_IMPORTS + FORK_TIMER.format(forks=FORKS)
+    runs = [subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+            for _ in range(3)]  # fmt: skip
+    return max(float(r.stdout) for r in runs)
 
 
 def run() -> list[tuple[str, str, float, float, str]]:
@@ -82,4 +112,14 @@ def run() -> list[tuple[str, str, float, float, str]]:
                 f"{seconds:.2f} s per job vs {1.0 / start:.3f} s per interpreter start",
             )
         )
+    seconds, fork = _per_job(False, JOB_IMPORTS), _warm_fork_rate()
+    rows.append(
+        (
+            "per-job overhead: no-op job with an episode job's imports",
+            "jobs/s",
+            1.0 / seconds,
+            fork,
+            f"{seconds:.2f} s per job vs {1.0 / fork:.3f} s per fork of a warm interpreter",
+        )
+    )
     return rows
