@@ -7,14 +7,16 @@ build, which a run pays once. A traced variant (`trace: True`, as the score jobs
 re-execution. A third variant imports what a closed-loop episode job imports before its body
 (torch, the simulators, the planner), against another raw limit: one fork of an interpreter that
 has already imported them, the least a job could cost if a warm process started each job (what
-a job server would save; see docs/performance.md). The throwaway workflow carries the workflow's own Snakemake defaults
-(`profiles/default`: its job selector), so a job costs what it costs in the DAG. The raw limit
+a job server would save; see docs/performance.md). The throwaway workflow carries the
+workflow's own Snakemake defaults (`profiles/default`: its job selector), so a job costs what it
+costs in the DAG. The raw limit
 is one bare interpreter start (`python -c pass`): no job can cost less than the process it runs
 in. Rows are in jobs/s, so the ratio is raw start / job cost.
 """
 
 from __future__ import annotations
 
+import ast
 import shutil
 import subprocess
 import sys
@@ -47,14 +49,22 @@ SCRIPT = """from arcbench.infra.job import job
 with job(snakemake) as j:
     j.write_bytes(snakemake.output[0], b"")
 """
-# What a closed-loop episode job (workflow/scripts/closed_loop_episodes.py) imports before its
-# body, with the simulators its envs load on first use.
-JOB_IMPORTS = """import metaworld, mujoco, pymunk
-from arcbench.envs.registry import make_env
-from arcbench.models.plugins import planning_model
-from arcbench.planning.study import StudySpec, run_study
-from arcbench.runtime import configure_torch
-"""
+EPISODE_SCRIPT = Path(__file__).resolve().parents[1] / "workflow/scripts/closed_loop_episodes.py"
+
+
+def _script_imports(script: Path) -> str:
+    """The module-level import statements of a rule's script, read from the script itself."""
+    tree = ast.parse(script.read_text())
+    return "".join(
+        ast.unparse(node) + "\n"
+        for node in tree.body
+        if isinstance(node, ast.Import | ast.ImportFrom)
+    )
+
+
+# What a closed-loop episode job imports before its body, with the simulators its envs load on
+# first use.
+JOB_IMPORTS = "import metaworld, mujoco, pymunk\n" + _script_imports(EPISODE_SCRIPT)
 FORKS = 20
 # Times FORKS forks of this warm interpreter; each child exits at once (`os._exit`).
 FORK_TIMER = """import os, time
@@ -93,9 +103,11 @@ def _per_job(trace: bool, imports: str = "") -> float:
 def _warm_fork_rate() -> float:
     """Forks/s of an interpreter that has imported JOB_IMPORTS (best of three runs)."""
     code = JOB_IMPORTS + FORK_TIMER.format(forks=FORKS)
-    runs = [subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
-            for _ in range(3)]  # fmt: skip
-    return max(float(r.stdout) for r in runs)
+    command = [sys.executable, "-c", code]
+    return max(
+        float(subprocess.run(command, check=True, capture_output=True, text=True).stdout)
+        for _ in range(3)
+    )
 
 
 def run() -> list[tuple[str, str, float, float, str]]:
