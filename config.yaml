@@ -10,6 +10,11 @@ device: cpu
 seed: 0
 # The content-addressed artifact store (ARCBENCH_STORE overrides).
 store: .arcbench/store
+# Run the untraced jobs of a local run in one warm interpreter that forks each of them
+# (arcbench.infra.jobserver): the same script, inputs and threads, so the same bytes, without a
+# fresh interpreter's imports per job. Traced jobs and SLURM jobs start as before. Not a result
+# key: it is left out of the config's stamp, like `store`.
+job_server: true
 # Threads per heavy rule; part of every result (floating-point reductions depend on it).
 threads:
   fetch: 1

@@ -62,3 +62,20 @@ def test_cli_prints_a_table_or_json_and_refuses_an_empty_store(
     assert rows[0]["rule"] == "masking_episodes" and rows[0]["cpu_s"] == 65.5
     assert main(["--store", str(tmp_path / "empty"), "timings"]) == 2
     assert "no run records" in capsys.readouterr().err
+
+
+def test_a_job_the_job_server_forked_is_measured_by_its_record(tmp_path: Path) -> None:
+    """Its benchmark file measured only the process that handed the job over (its tree does
+    not hold the server's forked child); the record's own measurements stand in."""
+    records = Records(Store(tmp_path / "store"))
+    served = run_record("dataset", {"env": "wall"}, 20)
+    served["process"] = {"job_server": True, "cpu_s": 18.5, "max_rss_mb": 512.0}
+    records.save(served)
+    fresh = run_record("dataset", {"env": "pusht"}, 30)
+    fresh["process"] = {"job_server": False, "cpu_s": 1.0, "max_rss_mb": 1.0}
+    records.save(fresh)
+    _bench(tmp_path, "dataset/wall.tsv", "0.2", "40")
+    _bench(tmp_path, "dataset/pusht.tsv", "29.0", "600")
+    jobs = {j.wildcards["env"]: j for j in measured_jobs(records, tmp_path)}
+    assert (jobs["wall"].cpu_s, jobs["wall"].max_rss_mb) == (18.5, 512.0)
+    assert (jobs["pusht"].cpu_s, jobs["pusht"].max_rss_mb) == (29.0, 600.0)

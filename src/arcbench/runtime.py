@@ -13,6 +13,7 @@ import sys
 import numpy as np
 
 from arcbench.infra.errors import ConfigError
+from arcbench.infra.jobserver import job_imported
 
 THREAD_ENV_VARS = (
     "OMP_NUM_THREADS",
@@ -24,13 +25,13 @@ THREAD_ENV_VARS = (
 
 
 def configure_threads(threads: int) -> None:
-    """Cap BLAS/OpenMP pools (and torch, if loaded) at `threads`."""
+    """Cap BLAS/OpenMP pools (and torch, if the job imported it) at `threads`."""
     from threadpoolctl import threadpool_limits
 
     for var in THREAD_ENV_VARS:
         os.environ[var] = str(threads)
     threadpool_limits(limits=threads)
-    if "torch" in sys.modules:
+    if job_imported("torch"):  # not merely loaded: a job server's child has it for every job
         configure_torch(threads)
 
 

@@ -3,7 +3,8 @@
 Timings never enter a DAG artifact (a rebuild must give the same bytes), so they are read after
 the fact from what the run left: the run records in the store (every job's body, start to end)
 and the `benchmark:` files Snakemake writes for the rules that have one (CPU seconds and peak
-resident memory of the job's process tree). `arcbench timings` prints them; `arcbench estimate`
+resident memory of the job's process tree), or for a job the job server forked, its record's
+own measurements. `arcbench timings` prints them; `arcbench estimate`
 scales the same jobs to another scale.
 """
 
@@ -77,6 +78,16 @@ def _benchmark(workdir: Path, rule: str, wildcards: dict[str, str]) -> dict[str,
     return None
 
 
+def _measured(record: dict[str, Any]) -> dict[str, float] | None:
+    """A job the job server forked is not in its benchmark file's process tree (the file
+    measures the short-lived process that handed the job over); its record's own process
+    measurements stand in (`arcbench.infra.job.process_usage`)."""
+    process = record.get("process") or {}
+    if not process.get("job_server"):
+        return None
+    return {"max_rss": process["max_rss_mb"], "cpu_time": process["cpu_s"]}
+
+
 def measured_jobs(records: Records, workdir: Path) -> list[Job]:
     """The latest record of every job in the store, with its benchmark's CPU time and peak
     memory where it has one."""
@@ -84,7 +95,7 @@ def measured_jobs(records: Records, workdir: Path) -> list[Job]:
     for pointer in sorted(records.runs_dir.glob("*/*.json")):
         record = records.load(json.loads(pointer.read_text())["record"])
         wildcards = {k: str(v) for k, v in record["wildcards"].items()}
-        bench = _benchmark(workdir, record["rule"], wildcards) or {}
+        bench = _measured(record) or _benchmark(workdir, record["rule"], wildcards) or {}
         jobs.append(
             Job(
                 record["rule"],

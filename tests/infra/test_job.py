@@ -210,3 +210,32 @@ def test_every_torch_job_of_the_smoke_build_ran_deterministic(smoke) -> None:
     undetermined = [key for key, state in seen.items() if not state["deterministic"]]
     assert not undetermined, undetermined[:5]
     assert all(state["threads"] >= 1 for state in seen.values())
+
+
+def test_untraced_scripts_delegate_before_their_imports() -> None:
+    """Every other script hands its job to the job server first (`delegate(snakemake)`), before
+    it imports anything but the server's module: what it would import here is what the
+    server's fork saves (arcbench.infra.jobserver)."""
+    traced = _traced_scripts()
+    untraced = sorted(p.name for p in (WORKFLOW / "scripts").glob("*.py") if p.name not in traced)
+    assert {"dataset.py", "train_predictor.py", "summary.py"} <= set(untraced)
+    for name in untraced:
+        body = ast.parse((WORKFLOW / "scripts" / name).read_text()).body[1:]  # after the doc
+        first, call = body[0], body[1]
+        assert isinstance(first, ast.ImportFrom), name
+        assert first.module == "arcbench.infra.jobserver", name
+        assert ast.unparse(call) == "delegate(snakemake)", name
+
+
+def test_the_smoke_build_ran_its_untraced_jobs_in_the_job_server(smoke) -> None:
+    """The smoke build runs with config `job_server: true`: its untraced jobs were forked by the
+    server, its traced ones ran under strace in processes of their own; the server preloads
+    torch for every job, and a record says how torch ran only for the jobs that used it."""
+    latest = [record for _, record in Records(Store(smoke.store)).latest()]
+    served = {r["rule"] for r in latest if r["process"]["job_server"]}
+    traced = {r["rule"] for r in latest if "opened" in r}
+    assert {"dataset", "train_predictor", "candidate_pool", "summary"} <= served
+    assert {"score", "masking_episodes"} <= traced and not served & traced
+    torchless = [r for r in latest if r["rule"] in ("candidate_pool", "candidate_costs", "summary")]
+    assert torchless and all(r["torch"] is None for r in torchless)
+    assert "job " in (smoke.workdir / "logs" / "job_server.log").read_text()

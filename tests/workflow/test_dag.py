@@ -512,10 +512,12 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
     smoke: Workflow, tmp_path: Path
 ) -> None:
     """Same config and seed in a fresh working directory, under `--cores 1` where the smoke build
-    had 2: every file the rebuild writes under results/ has the smoke build's bytes - pools and
-    costs (here executed by 2 workers where the smoke build had the config's 1, on Snakemake's 1
-    core: the worker count never changes a cost), datasets, models, scores and the leakage audit
-    (no run-record hashes or times in it). Run records may differ."""
+    had 2, and without the job server, which ran the smoke build's untraced jobs: every file the
+    rebuild writes under results/ has the smoke build's bytes - pools and costs (here executed
+    by 2 workers where the smoke build had the config's 1, on Snakemake's 1 core: the worker
+    count never changes a cost), datasets, models (trained in fresh interpreters here, forked
+    from the warm server there), scores and the leakage audit (no run-record hashes or times in
+    it). Run records may differ."""
     targets = [
         "results/candidates/wall/test/costs.parquet",
         "results/candidates/pusht/test/costs.parquet",
@@ -523,7 +525,8 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
         "results/datasets/pointmaze/data.npz",
         "results/audits/leakage/local/wall.json",
     ]
-    overlay = {**smoke.overlay, "threads": {"costs": 2}}  # merged into config.yaml's threads
+    # `threads` is merged into config.yaml's
+    overlay = {**smoke.overlay, "threads": {"costs": 2}, "job_server": False}
     wf = Workflow(repo=smoke.repo, workdir=tmp_path / "again", overlay=overlay)
     wf.workdir.mkdir()
     wf.snakemake(*targets, "--cores", "1")
@@ -538,3 +541,4 @@ def test_rebuild_on_one_core_gives_byte_identical_artifacts(
     assert differ == []
     log = (wf.workdir / "logs/candidate_costs/wall/test.log").read_text()
     assert "2 threads (config) on 1 core(s)" in log
+    assert not (wf.workdir / "logs" / "job_server.log").exists()

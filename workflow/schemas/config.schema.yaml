@@ -4,7 +4,7 @@ $schema: https://json-schema.org/draft/2020-12/schema
 description: ARC-Bench workflow configuration
 type: object
 additionalProperties: false
-required: [scale, models, device, seed, store, threads, allow_unpinned, fetch, checkpoints, locks, envs,
+required: [scale, models, device, seed, store, job_server, threads, allow_unpinned, fetch, checkpoints, locks, envs,
   scales, local_models, lewm, scoring, official, audits, cost_sensitivity, probe, budget, examples, closed_loop,
   cadence, gap, topology]
 properties:
@@ -25,6 +25,11 @@ properties:
     description: root of the content-addressed artifact store
     type: string
     minLength: 1
+  job_server:
+    description: >-
+      run a local run's untraced jobs by fork of one warm interpreter (arcbench.infra.jobserver);
+      it changes how jobs start, never what they write
+    type: boolean
   threads:
     description: threads per heavy rule
     type: object

@@ -1,5 +1,9 @@
 """Execute every candidate of a pool in the simulator: terminal states, true costs, success."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import env_factory

@@ -1,5 +1,9 @@
 """Sample one env x split pool (anchors and candidates); check the test split against its lock."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from tqdm import tqdm
 
 from arcbench.infra.job import job

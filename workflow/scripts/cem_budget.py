@@ -2,6 +2,10 @@
 candidates, per domain x scorer x B, and whether the scorers' order holds at every B
 (arcbench.audit.budget)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.audit.budget import budget_rows
 from arcbench.infra.job import job
 from arcbench.report.writers import to_csv

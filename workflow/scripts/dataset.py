@@ -1,5 +1,9 @@
 """Collect one env's offline dataset and its normalisation statistics."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env

@@ -2,6 +2,10 @@
 objective and with the simulator oracle (the ceiling), on episode seeds of their own. Model
 selection for the end-to-end JEPA reads these and nothing the paper's tables report."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env

@@ -1,6 +1,10 @@
 """Diagnostic terminal-distance scores of a pool (topology stress): they read the executed
 terminals by design, and every table they write says so (scorer class `diagnostic`)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.formats import tables
 from arcbench.infra.job import job
 from arcbench.models import scorers

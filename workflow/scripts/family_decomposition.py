@@ -1,6 +1,10 @@
 """Family decomposition of each encoder-swap model's rank signal: family-mean Spearman against
 within-family concordance (rows: arcbench.report.swap_rows.family_decomposition)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.infra.job import job
 from arcbench.report import swap_rows
 from arcbench.report.writers import write_table

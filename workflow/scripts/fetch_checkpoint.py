@@ -1,5 +1,9 @@
 """Download one configured checkpoint, verify its SHA-256, store it, record where it came from."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from tqdm import tqdm
 
 from arcbench.infra.fetch import CheckpointEntry, fetch

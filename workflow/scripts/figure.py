@@ -1,5 +1,9 @@
 """A paper figure (PDF and PNG) from the result table it plots (arcbench.report.figures)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.infra.job import job
 from arcbench.report.figures import draw
 

@@ -1,6 +1,10 @@
 """The encoder-swap visual examples: per env, a representative misranked anchor, the latent
 pick and the best candidate replayed in the simulator and rendered (arcbench.report.examples)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.formats import tables
 from arcbench.infra.job import job
 from arcbench.report import examples

@@ -1,6 +1,10 @@
 """The masking filmstrip: one episode at k=1 above k=6, replayed and rendered
 (arcbench.report.masking_example)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import numpy as np
 
 from arcbench.envs.registry import make_env

@@ -1,6 +1,10 @@
 """Leakage audit of the jobs behind a set of score tables (and, later, probe outputs): their
 declared inputs and the files they opened at the OS level hold no forbidden costs artifact."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import json
 
 import pyarrow.parquet as pq

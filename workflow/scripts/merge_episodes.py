@@ -1,6 +1,10 @@
 """A closed-loop study's episodes and trajectories from its per-seed jobs, in the order and
 bytes one job over every seed writes (arcbench.planning.shards)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import numpy as np
 
 from arcbench.formats import tables

@@ -2,6 +2,10 @@
 each episode's start, executed for true costs and ranked by the model (a diagnostic;
 arcbench.planning.mirage)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.envs.registry import env_factory
 from arcbench.infra.job import job
 from arcbench.models.world_model import load_world_model

@@ -1,5 +1,9 @@
 """The official evaluation's cost of every executed candidate of a pool (a sensitivity)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.audit.cost_definitions import official_costs
 from arcbench.formats import tables
 from arcbench.infra.job import job

@@ -1,5 +1,9 @@
 """Every cell the paper reports in the audit tables, the paper's number next to ours."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import pandas as pd
 
 from arcbench.audit.comparison import compare, read_paper

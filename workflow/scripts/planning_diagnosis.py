@@ -2,6 +2,10 @@
 model's objective or the simulator oracle, at the masking and the official CEM budgets (a
 diagnostic; arcbench.planning.diagnosis)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from tqdm import tqdm
 
 from arcbench.envs.registry import make_env

@@ -1,6 +1,10 @@
 """Re-runs of the exact probe pipeline, one per seed, compared with the locked evaluation
 (arcbench.probe.reruns)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.infra.job import job
 from arcbench.probe.reruns import rerun_rows, rerun_summary
 

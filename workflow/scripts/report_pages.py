@@ -1,6 +1,10 @@
 """The HTML report's result pages: each table's rows, figure's image or the summary's text, its
 caption, and where it came from (rows and provenance: arcbench.report.html_pages)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from pathlib import Path
 
 from arcbench.infra.job import job

@@ -1,5 +1,9 @@
 """Re-score every stored table with the same checkpoint and settings; record the differences."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import numpy as np
 
 from arcbench.envs.registry import make_env

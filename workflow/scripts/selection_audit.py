@@ -2,6 +2,10 @@
 validation and held-out regret, and whether a held-out-best alternative existed (reported, not
 adopted)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import json
 from pathlib import Path
 

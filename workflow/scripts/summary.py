@@ -1,6 +1,10 @@
 """results/summary.md from the paper comparison and the tables' run records
 (arcbench.report.summary)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from pathlib import Path
 
 from arcbench.infra.job import job

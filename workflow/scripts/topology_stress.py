@@ -2,6 +2,10 @@
 true cost on U-Maze and MiniGrid FourRooms.
 (rows: arcbench.report.rows.topology_stress)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.infra.job import job
 from arcbench.report import rows
 from arcbench.report.writers import write_table

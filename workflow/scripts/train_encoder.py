@@ -1,5 +1,9 @@
 """Pre-train one env's local encoder variant on its dataset's frames (arcbench.models.local)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import numpy as np
 from tqdm import tqdm
 

@@ -1,6 +1,10 @@
 """Train one env's end-to-end JEPA (arcbench.models.lewm_training) on its own dataset; save
 the encoder and predictor files and the training report (held-out prediction errors)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import json
 from pathlib import Path
 

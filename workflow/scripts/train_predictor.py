@@ -1,6 +1,10 @@
 """Train one env's AdaLN predictor on the frozen encoder's latents of its dataset; save it in
 the released checkpoint layout plus `arch` and the dataset's normalisation `stats`."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import json
 from pathlib import Path
 

@@ -2,6 +2,10 @@
 backbone's latents of its dataset, re-rendered at the official image size; save it in the
 released DINO-WM layout plus `arch` and the dataset's `stats` (arcbench.models.swap_training)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 import json
 from pathlib import Path
 

@@ -2,6 +2,10 @@
 on the same candidates and compared, anchor by anchor, with the largest budget (rows:
 arcbench.report.rows.undertraining)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.infra.job import job
 from arcbench.report import rows
 from arcbench.report.writers import to_csv

@@ -2,6 +2,10 @@
 top-pick family.
 (rows: arcbench.report.swap_rows.encoder_swap)."""
 
+from arcbench.infra.jobserver import delegate
+
+delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.infra.jobserver)
+
 from arcbench.infra.job import job
 from arcbench.report import swap_rows
 from arcbench.report.writers import write_table

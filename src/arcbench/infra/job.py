@@ -11,6 +11,7 @@ import contextlib
 import json
 import os
 import platform
+import resource
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -28,6 +29,7 @@ from arcbench.infra.environment import (
     package_versions,
 )
 from arcbench.infra.errors import ArcbenchError
+from arcbench.infra.jobserver import job_imported, served
 from arcbench.infra.logcapture import capture_log
 from arcbench.infra.records import RECORD_SCHEMA, Records
 from arcbench.infra.resume import FOLDER as RESUME_FOLDER
@@ -162,6 +164,7 @@ class Job:
             "host": execution_host(),
             "threads": self.threads,
             "torch": torch_state(),
+            "process": process_usage(),
             "log": self.log,
             "start": self._start,
             "end": now(),
@@ -175,12 +178,30 @@ def torch_state() -> dict[str, Any] | None:
     """How torch ran in this job, if it ran at all (None: never imported): the thread count and
     whether deterministic algorithms were on, which every torch job's numerics rely on for its
     byte-identical outputs (`arcbench.runtime.configure_torch`); the record shows it held."""
-    torch = sys.modules.get("torch")
-    if torch is None:
+    if not job_imported("torch"):  # a job server's child has torch loaded for every job
         return None
+    torch = sys.modules["torch"]
     return {
         "deterministic": bool(torch.are_deterministic_algorithms_enabled()),
         "threads": int(torch.get_num_threads()),
+    }
+
+
+def process_usage() -> dict[str, Any]:
+    """The job process's CPU seconds and peak memory so far, and whether a job server forked it.
+
+    Snakemake's `benchmark:` files measure the process it started and its descendants; a job
+    the job server ran is the server's child, not the started process's, so for it these are
+    the measurements `arcbench timings` reads (`arcbench.infra.jobserver`). A forked child's
+    CPU counts from the fork; its peak memory includes the server's preloaded modules, as a
+    fresh interpreter's includes its imports."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)  # the job's waited-for processes
+    cpu = own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+    return {
+        "job_server": served(),
+        "cpu_s": round(cpu, 3),
+        "max_rss_mb": round(max(own.ru_maxrss, children.ru_maxrss) / 1024, 1),
     }
 
 
