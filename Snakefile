@@ -9,6 +9,7 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/jobserver.smk"
 include: "workflow/rules/targets.smk"
 include: "workflow/rules/checkpoints.smk"
 include: "workflow/rules/datasets.smk"

@@ -128,7 +128,9 @@ def test_a_server_that_closes_before_forking_leaves_the_job_here(tmp_path: Path)
 
 def test_a_traced_job_never_delegates(server: jobserver.Server, tmp_path: Path) -> None:
     """A traced job must run under strace, which the server's fork would escape."""
-    script = _script(tmp_path, "from arcbench.infra.jobserver import served\nprint(served())\n", True)
+    script = _script(
+        tmp_path, "from arcbench.infra.jobserver import served\nprint(served())\n", True
+    )
     assert _run(script, tmp_path, server.address).stdout == "False\n"
 
 

@@ -1,11 +1,9 @@
 # Bootstrap and constants: the editable-install check, config validation (before any key is
-# read), the names every stage shares, code fingerprints, wildcard constraints and the job server's
-# start and stop hooks. Each stage's input helpers live beside its rules; target lists are in
-# targets.smk.
+# read), the names every stage shares, code fingerprints and wildcard constraints. Each stage's
+# input helpers live beside its rules; target lists are in targets.smk.
 import dataclasses
 import hashlib
 import json
-import os
 import re
 from argparse import Namespace
 from pathlib import Path
@@ -22,8 +20,6 @@ try:
     from arcbench.infra.config import validate as validate_config
     from arcbench.infra.errors import ConfigError
     from arcbench.infra.fingerprint import code_fingerprint
-    from arcbench.infra.jobserver import ADDRESS_ENV as JOB_SERVER_ADDRESS
-    from arcbench.infra.jobserver import start as start_job_server
     from arcbench.models.backbones import official_order, swap_arch, swap_backbones
     from arcbench.models.official import (
         OFFICIAL_DIMS,
@@ -163,29 +159,6 @@ def env_fingerprint(script):
         return fingerprint(script, ENV_MODULES[wildcards.env], *family)
 
     return code
-
-
-# The job server (config `job_server`; arcbench.infra.jobserver): started for a local run once
-# its DAG is built - not for a dry run, nor in the jobs a cluster executor spawns (they run with
-# --no-hooks) - and stopped when the run ends; it also ends with this process if that dies.
-JOB_SERVERS = []
-
-
-onstart:
-    if config["job_server"] and workflow.local_exec:
-        JOB_SERVERS.append(start_job_server(Path("logs/job_server.log")))
-    else:  # nor a server of an enclosing run, whose address this process may have inherited
-        os.environ.pop(JOB_SERVER_ADDRESS, None)
-
-
-onsuccess:
-    for server in JOB_SERVERS:
-        server.stop()
-
-
-onerror:
-    for server in JOB_SERVERS:
-        server.stop()
 
 
 def env_settings(wildcards):
