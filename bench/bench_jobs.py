@@ -6,8 +6,9 @@ record and one empty output (what every rule of the DAG pays before its work), i
 build, which a run pays once. A traced variant (`trace: True`, as the score jobs) adds strace's
 re-execution. A third variant imports what a closed-loop episode job imports before its body
 (torch, the simulators, the planner), against another raw limit: one fork of an interpreter that
-has already imported them, the least a job could cost if a warm process started each job (what
-a job server would save; see docs/performance.md). The throwaway workflow carries the
+has already imported them, the least a job could cost if a warm process started each job; a
+fourth runs that variant through the workflow's job server, which is such a process
+(`arcbench.infra.jobserver`; see docs/performance.md). The throwaway workflow carries the
 workflow's own Snakemake defaults (`profiles/default`: its job selector), so a job costs what it
 costs in the DAG. The raw limit
 is one bare interpreter start (`python -c pass`): no job can cost less than the process it runs
@@ -29,7 +30,7 @@ from bench.timing import best_rate
 PROFILES = Path(__file__).resolve().parents[1] / "profiles"
 SMALL, LARGE = 1, 9  # jobs per run; the slope between them is the per-job cost
 
-SNAKEFILE = """
+SNAKEFILE = """{server}
 rule all:
     input:
         expand("out/{{i}}.txt", i=range({jobs})),
@@ -44,7 +45,23 @@ rule noop:
         "noop.py"
 """
 
-SCRIPT = """from arcbench.infra.job import job
+# The workflow's own job server hooks (workflow/rules/jobserver.smk), for the served variant.
+SERVER_HOOKS = """
+from pathlib import Path
+from arcbench.infra.jobserver import start
+
+SERVERS = []
+
+onstart:
+    SERVERS.append(start(Path("job_server.log")))
+
+onsuccess:
+    SERVERS[0].stop()
+"""
+DELEGATE = """from arcbench.infra.jobserver import delegate
+delegate(snakemake)
+"""
+SCRIPT = """{delegate}from arcbench.infra.job import job
 {imports}
 with job(snakemake) as j:
     j.write_bytes(snakemake.output[0], b"")
@@ -78,12 +95,14 @@ print({forks} / (time.perf_counter() - start))
 """
 
 
-def _run(folder: Path, jobs: int, trace: bool, imports: str) -> float:
+def _run(folder: Path, jobs: int, trace: bool, imports: str, served: bool) -> float:
     """Seconds of one Snakemake run of `jobs` no-op jobs on one core, from a clean folder."""
-    work = folder / f"{'traced' if trace else 'plain'}-{bool(imports)}-{jobs}"
+    work = folder / f"{'traced' if trace else 'plain'}-{bool(imports)}-{served}-{jobs}"
     work.mkdir(parents=True)
-    (work / "Snakefile").write_text(SNAKEFILE.format(jobs=jobs, trace=trace))
-    (work / "noop.py").write_text(SCRIPT.format(imports=imports))
+    server = SERVER_HOOKS if served else ""
+    (work / "Snakefile").write_text(SNAKEFILE.format(server=server, jobs=jobs, trace=trace))
+    delegate = DELEGATE if served else ""
+    (work / "noop.py").write_text(SCRIPT.format(delegate=delegate, imports=imports))
     shutil.copytree(PROFILES, work / "profiles")
     snakemake = Path(sys.executable).parent / "snakemake"
     command = [str(snakemake), "--cores", "1", "--quiet", "--config", f"store={work / 'store'}"]
@@ -92,12 +111,15 @@ def _run(folder: Path, jobs: int, trace: bool, imports: str) -> float:
     return time.perf_counter() - start
 
 
-def _per_job(trace: bool, imports: str = "") -> float:
-    """Seconds per extra job: the slope between a SMALL and a LARGE run (best of two each)."""
+def _per_job(trace: bool, imports: str = "", served: bool = False) -> float:
+    """Seconds per extra job: the slope between a SMALL and a LARGE run (best of two each).
+    The slope also leaves out the job server's start, which a run pays once."""
     with tempfile.TemporaryDirectory() as tmp:
-        small = min(_run(Path(tmp) / f"run{i}", SMALL, trace, imports) for i in range(2))
-        large = min(_run(Path(tmp) / f"run{i}", LARGE, trace, imports) for i in range(2))
-    return (large - small) / (LARGE - SMALL)
+        runs = {
+            jobs: min(_run(Path(tmp) / f"run{i}", jobs, trace, imports, served) for i in range(2))
+            for jobs in (SMALL, LARGE)
+        }
+    return (runs[LARGE] - runs[SMALL]) / (LARGE - SMALL)
 
 
 def _warm_fork_rate() -> float:
@@ -124,14 +146,16 @@ def run() -> list[tuple[str, str, float, float, str]]:
                 f"{seconds:.2f} s per job vs {1.0 / start:.3f} s per interpreter start",
             )
         )
-    seconds, fork = _per_job(False, JOB_IMPORTS), _warm_fork_rate()
-    rows.append(
-        (
-            "per-job overhead: no-op job with an episode job's imports",
-            "jobs/s",
-            1.0 / seconds,
-            fork,
-            f"{seconds:.2f} s per job vs {1.0 / fork:.3f} s per fork of a warm interpreter",
+    fork = _warm_fork_rate()
+    for served, label in ((False, ""), (True, ", through the job server")):
+        seconds = _per_job(False, JOB_IMPORTS, served)
+        rows.append(
+            (
+                f"per-job overhead: no-op job with an episode job's imports{label}",
+                "jobs/s",
+                1.0 / seconds,
+                fork,
+                f"{seconds:.2f} s per job vs {1.0 / fork:.3f} s per fork of a warm interpreter",
+            )
         )
-    )
     return rows
