@@ -33,17 +33,26 @@ delegate(snakemake)
 """
 
 
-@pytest.fixture(scope="module")
-def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[jobserver.Server]:
-    log = tmp_path_factory.mktemp("jobserver") / "logs" / "job_server.log"
-    before = os.environ.get(jobserver.ADDRESS_ENV)
-    started = jobserver.start(log)
+def _started(folder: Path, traced: bool) -> Iterator[jobserver.Server]:
+    name = jobserver.TRACED_ADDRESS_ENV if traced else jobserver.ADDRESS_ENV
+    before = os.environ.get(name)
+    started = jobserver.start(folder / "logs" / "job_server.log", traced)
     yield started
     started.stop()
     if before is None:
-        os.environ.pop(jobserver.ADDRESS_ENV, None)
+        os.environ.pop(name, None)
     else:
-        os.environ[jobserver.ADDRESS_ENV] = before
+        os.environ[name] = before
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[jobserver.Server]:
+    yield from _started(tmp_path_factory.mktemp("jobserver"), False)
+
+
+@pytest.fixture(scope="module")
+def traced_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[jobserver.Server]:
+    yield from _started(tmp_path_factory.mktemp("traced-jobserver"), True)
 
 
 def _script(folder: Path, body: str, trace: bool = False) -> Path:
@@ -52,10 +61,15 @@ def _script(folder: Path, body: str, trace: bool = False) -> Path:
     return script
 
 
-def _run(script: Path, cwd: Path, address: str | None, **env: str) -> subprocess.CompletedProcess:
-    environ = {k: v for k, v in os.environ.items() if k != jobserver.ADDRESS_ENV} | env
+SERVERS = (jobserver.ADDRESS_ENV, jobserver.TRACED_ADDRESS_ENV)
+
+
+def _run(
+    script: Path, cwd: Path, address: str | None, *, traced: bool = False, **env: str
+) -> subprocess.CompletedProcess:
+    environ = {k: v for k, v in os.environ.items() if k not in SERVERS} | env
     if address is not None:
-        environ[jobserver.ADDRESS_ENV] = address
+        environ[jobserver.TRACED_ADDRESS_ENV if traced else jobserver.ADDRESS_ENV] = address
     return subprocess.run(
         [sys.executable, str(script), "an-argument"],
         cwd=cwd,
@@ -126,12 +140,82 @@ def test_a_server_that_closes_before_forking_leaves_the_job_here(tmp_path: Path)
     assert (client.returncode, out) == (0, "False\n")
 
 
-def test_a_traced_job_never_delegates(server: jobserver.Server, tmp_path: Path) -> None:
-    """A traced job must run under strace, which the server's fork would escape."""
-    script = _script(
-        tmp_path, "from arcbench.infra.jobserver import served\nprint(served())\n", True
+def test_a_traced_job_goes_only_to_the_traced_server(
+    server: jobserver.Server, tmp_path: Path
+) -> None:
+    """A traced job must run under strace, which the plain server's fork would escape."""
+    body = "from arcbench.infra.jobserver import served\nprint(served())\n"
+    assert _run(_script(tmp_path, body, True), tmp_path, server.address).stdout == "False\n"
+
+
+# A traced job: opens a file in its main thread, one in a thread and one in a child process,
+# marks its end, opens one more, and prints what its part of the server's trace holds.
+TRACED_BODY = """
+import os, threading
+from pathlib import Path
+from arcbench.infra import tracing
+from arcbench.infra.jobserver import served
+
+def read(name):
+    Path(name).read_bytes()
+
+read("main.txt")
+worker = threading.Thread(target=read, args=("thread.txt",))
+worker.start()
+worker.join()
+pid = os.fork()
+if pid == 0:
+    read("child.txt")
+    os._exit(0)
+os.waitpid(pid, 0)
+trace = tracing.active()
+tracing.mark_end()
+read("after.txt")
+opens = tracing.read_opens(trace.path, trace.root, trace.offset)
+print(served(), trace.shared, sorted(Path(p).name for p in opens if p.endswith(".txt")))
+"""
+# Another traced job, beside it: reads a file of the first job's folder, over and over.
+BESIDE_BODY = """
+from pathlib import Path
+while True:
+    Path("../other.txt").read_bytes()
+"""
+
+
+def test_a_traced_job_reads_its_own_part_of_the_servers_trace(
+    traced_server: jobserver.Server, tmp_path: Path
+) -> None:
+    """The traced server's jobs share its one trace: each finds its own opens - its threads'
+    and children's too - and none of a job that runs beside it."""
+    for name in ("main", "thread", "child", "after", "other"):
+        (tmp_path / f"{name}.txt").write_text(name)
+    (tmp_path / "beside").mkdir()
+    beside = subprocess.Popen(
+        [sys.executable, str(_script(tmp_path / "beside", BESIDE_BODY, True))],
+        cwd=tmp_path / "beside",
+        env=os.environ | {jobserver.TRACED_ADDRESS_ENV: traced_server.address},
     )
-    assert _run(script, tmp_path, server.address).stdout == "False\n"
+    try:
+        script = _script(tmp_path, TRACED_BODY, True)
+        done = _run(script, tmp_path, traced_server.address, traced=True)
+    finally:
+        beside.terminate()
+        beside.wait(timeout=30)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == "True True ['child.txt', 'main.txt', 'thread.txt']\n"
+    assert "job job.py: pid" in traced_server.log.read_text()
+
+
+def test_a_stopped_traced_server_leaves_no_trace(tmp_path: Path) -> None:
+    before = os.environ.get(jobserver.TRACED_ADDRESS_ENV)
+    server = jobserver.start(tmp_path / "job_server.log", traced=True)
+    if before is not None:
+        os.environ[jobserver.TRACED_ADDRESS_ENV] = before
+    else:
+        os.environ.pop(jobserver.TRACED_ADDRESS_ENV)
+    assert server.trace is not None and server.trace.is_file()
+    server.stop()
+    assert server.process.returncode is not None and not server.trace.exists()
 
 
 def test_a_failing_job_fails_with_its_traceback(server: jobserver.Server, tmp_path: Path) -> None:

@@ -35,6 +35,39 @@ def test_read_opens_keeps_reads_before_the_marker(tmp_path: Path) -> None:
     ]  # writes, directories, failures, deleted files and opens after the marker are not reads
 
 
+# A traced job server's trace: 200 is the server, 300 and 400 the jobs it forked; 300 starts a
+# thread 301 (whose own line comes before the resumed clone3 that made it) and a process 302.
+SERVER_TRACE = """\
+200 openat(AT_FDCWD</w>, "/w/before.txt", O_RDONLY) = 3</w/before.txt>
+300 openat(AT_FDCWD</w>, "/w/an-earlier-300.txt", O_RDONLY) = 3</w/an-earlier-300.txt>
+{offset}200 clone(child_stack=NULL, flags=CLONE_CHILD_CLEARTID|SIGCHLD, child_tidptr=0x1) = 300
+300 clone3({{flags=CLONE_VM|CLONE_THREAD, exit_signal=0}} <unfinished ...>
+301 openat(AT_FDCWD</w>, "/w/thread.txt", O_RDONLY) = 4</w/thread.txt>
+200 clone(child_stack=NULL, flags=CLONE_CHILD_CLEARTID|SIGCHLD, child_tidptr=0x1) = 400
+400 openat(AT_FDCWD</w>, "/w/other-job.txt", O_RDONLY) = 3</w/other-job.txt>
+300 <... clone3 resumed> => {{parent_tid=[301]}}, 88) = 301
+301 clone(child_stack=NULL, flags=CLONE_CHILD_CLEARTID|SIGCHLD, child_tidptr=0x1) = 302
+302 openat(AT_FDCWD</w>, "/w/grandchild.txt", O_RDONLY) = 3</w/grandchild.txt>
+300 openat(AT_FDCWD</w>, "/w/main.txt", O_RDONLY) = 5</w/main.txt>
+400 openat(AT_FDCWD</w>, "{marker}", O_RDONLY) = -1 ENOENT (No such file or directory)
+300 openat(AT_FDCWD</w>, "{marker}", O_RDONLY) = -1 ENOENT (No such file or directory)
+301 openat(AT_FDCWD</w>, "/w/after.txt", O_RDONLY) = 6</w/after.txt>
+"""
+
+
+def test_a_served_job_reads_its_own_process_tree_of_the_shared_trace(tmp_path: Path) -> None:
+    """In a traced job server's one trace, a job's opens are those of its process, its threads
+    and its children - found even where a thread's line precedes its spawn's - after where the
+    server's trace stood at its fork, up to its own end marker; not the server's, nor another
+    job's, nor those of an earlier process with the same pid."""
+    head, tail = SERVER_TRACE.format(marker=tracing.MARKER, offset="\0").split("\0")
+    trace = tmp_path / "server.strace"
+    trace.write_text(head + tail)
+    opens = tracing.read_opens(trace, 300, len(head.encode()))
+    assert opens == ["/w/thread.txt", "/w/grandchild.txt", "/w/main.txt"]
+    assert tracing.read_opens(trace, 400, len(head.encode())) == ["/w/other-job.txt"]
+
+
 def test_a_module_read_from_its_cache_or_its_source_is_the_same_read(tmp_path: Path) -> None:
     """A valid `.pyc` is read alone, a stale one beside its source, no cache means the source
     only: three runs of one job that left different caches behind see the same files."""

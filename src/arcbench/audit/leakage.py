@@ -199,7 +199,6 @@ def audit(audited: Iterable[Audited], records: Records) -> dict[str, Any]:
             "opened": sorted(
                 ({**e, "path": _portable(e)} for e in opened), key=lambda e: e["path"]
             ),
-            "opened_recognised": record.get("opened_recognised", {}),
         }
     return {
         "ok": not leaks,

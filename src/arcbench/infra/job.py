@@ -29,7 +29,7 @@ from arcbench.infra.environment import (
     package_versions,
 )
 from arcbench.infra.errors import ArcbenchError
-from arcbench.infra.jobserver import job_imported, served
+from arcbench.infra.jobserver import delegate, job_imported, served
 from arcbench.infra.logcapture import capture_log
 from arcbench.infra.records import RECORD_SCHEMA, Records
 from arcbench.infra.resume import FOLDER as RESUME_FOLDER
@@ -125,12 +125,12 @@ class Job:
         return self._resume
 
     # finishing
-    def opened(self, trace: Path) -> list[dict[str, Any]]:
+    def opened(self, trace: tracing.Trace) -> list[dict[str, Any]]:
         """Every file the job body opened, from its OS-level trace (see tracing), classified.
         The record keeps each one that is not the interpreter, the OS or the code, and the
         count of those (recognised by where they are, not left out by omission)."""
         tracing.mark_end()
-        paths = tracing.read_opens(trace)
+        paths = tracing.read_opens(trace.path, trace.root, trace.offset)
         own = set(self.outputs) | set(self._written.values())
         plugin = tuple(Path(p) for p in self.params.get("plugin_code") or ())  # its sources
         own_units = () if self._resume is None else (self._resume.folder,)
@@ -210,10 +210,13 @@ def _file_entry(path: str, sha: str | None = None) -> dict[str, Any]:
 
 
 def trace_before_imports(smk: Any) -> None:
-    """Re-execute a rule with the param `trace: True` under strace now. A traced rule's script
-    calls this before its other imports: the untraced first pass would otherwise import torch,
-    the simulators and the package for nothing before `job` re-executes it (3-5 s a job)."""
+    """Run a rule with the param `trace: True` under strace now: in the traced job server when
+    one runs (arcbench.infra.jobserver; the job exits here once the server's child has run
+    it), else re-executed under strace. A traced rule's script calls this before its other
+    imports: the untraced first pass would otherwise import torch, the simulators and the
+    package for nothing before `job` re-executes it (3-5 s a job)."""
     if dict(smk.params.items()).get("trace"):
+        delegate(smk)  # returns at once in the server's child, or where no server runs
         tracing.ensure_traced()  # returns at once in the traced process
 
 
@@ -249,11 +252,11 @@ def job(smk: Any) -> Iterator[Job]:
                         os.unlink(out)
                 raise
     finally:
-        if trace is not None:  # on every exit path: a failed job leaves no trace file behind
-            trace.unlink(missing_ok=True)
+        if trace is not None and not trace.shared:  # on every exit path: a failed job leaves
+            trace.path.unlink(missing_ok=True)  # no trace file behind (a server's outlives it)
 
 
-def _note_threads(current: Job, smk: Any, trace: Path | None) -> None:
+def _note_threads(current: Job, smk: Any, trace: tracing.Trace | None) -> None:
     """Say in the log when the job computes on more threads than Snakemake gave it (`--cores`
     below the config's count: the numerics follow the config, the job runs oversubscribed) and
     when a traced job runs threaded (see arcbench.infra.tracing: ptrace slows thread pools)."""

@@ -1,27 +1,29 @@
-"""A warm interpreter that starts the workflow's untraced jobs by fork.
+"""Warm interpreters that start the workflow's jobs by fork.
 
 Snakemake starts every `script:` job in a fresh interpreter. At smoke scale most job bodies take
 a second or two, while the imports before them (torch, pandas, scipy, scikit-learn) take two to
-four: most of a smoke build's CPU is start-up. The job server imports those modules once; an
-untraced job's script calls `delegate(snakemake)` first, which hands the job's argv, working
-directory, environment and standard streams to the server and exits with the status of the
-forked child that ran the script. A fork of the warm interpreter costs milliseconds (the `make
-bench` row `no-op job with an episode job's imports`).
+four: most of a smoke build's CPU is start-up. A job server imports those modules once; a job's
+script calls `delegate(snakemake)` first, which hands the job's argv, working directory,
+environment and standard streams to the server and exits with the status of the forked child
+that ran the script. A fork of the warm interpreter costs milliseconds (the `make bench` rows
+`no-op job with an episode job's imports`).
 
 What the child runs is the same script, on the same inputs, with the same thread settings
 (`arcbench.runtime.configure_threads` sets them at run time, through threadpoolctl and torch),
-so its outputs are the bytes a fresh process writes. Two things differ, and both are handled:
+so its outputs are the bytes a fresh process writes. What differs is handled:
 
 - **Which modules a job imported.** A run record says how torch ran in the job, and only when
   the job imported it (`arcbench.infra.job.torch_state`). In a child, torch is loaded whether or
   not the job imports it; `job_imported` answers from the imports the job's code makes.
 - **Who owns the process.** The child dies with its job's process (Snakemake kills that one),
   and the server dies with the `snakemake` that started it.
+- **Tracing.** A traced job must run under strace with `--seccomp-bpf`, which strace applies
+  only to processes it starts, not to one it attaches to (`-p`). So traced jobs go to a second
+  server, started under strace with process creation traced as well; each of its children
+  finds its own opens in the one trace by its process tree (`arcbench.infra.tracing`).
 
-Only untraced jobs delegate. A traced job must run under strace with `--seccomp-bpf`, which
-strace applies only to a process it starts, not to one it attaches to (`-p`); those jobs run as
-before. Nothing else is observable: without a server (a SLURM node, config `job_server: false`)
-`delegate` returns and the job runs where it was started.
+Without a server (a SLURM node, config `job_server: false`) `delegate` returns and the job runs
+where it was started.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ import socket
 import struct
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import traceback
@@ -46,6 +49,7 @@ from pathlib import Path
 from typing import Any
 
 ADDRESS_ENV = "ARCBENCH_JOB_SERVER"  # the server's socket (abstract namespace), for the jobs
+TRACED_ADDRESS_ENV = "ARCBENCH_TRACED_JOB_SERVER"  # the traced server's, for the traced jobs
 CHILD_ENV = "ARCBENCH_JOB_SERVER_CHILD"  # set in a forked child: delegate() runs it here
 # The third-party modules most jobs import before their bodies. Not the simulators: MuJoCo
 # picks its GL backend from the environment at import, and the envs set it themselves.
@@ -82,11 +86,13 @@ def served() -> bool:
 
 
 def delegate(smk: Any) -> None:
-    """Run this job in the server, if there is one, and exit with its status; else return.
+    """Run this job in a server, if there is one, and exit with its status; else return.
 
-    The first statement of an untraced rule's script. Traced rules return at once."""
-    address = os.environ.get(ADDRESS_ENV)
-    if not address or os.environ.get(CHILD_ENV) or dict(smk.params.items()).get("trace"):
+    The first statement of an untraced rule's script; a traced rule's calls it through
+    `arcbench.infra.job.trace_before_imports`, and goes only to a traced server."""
+    traced = bool(dict(smk.params.items()).get("trace"))
+    address = os.environ.get(TRACED_ADDRESS_ENV if traced else ADDRESS_ENV)
+    if not address or os.environ.get(CHILD_ENV):
         return
     if not os.path.isfile(sys.argv[0]):
         return  # not a script file (`python -c`): nothing the server could run
@@ -122,11 +128,13 @@ def delegate(smk: Any) -> None:
     os._exit(status)
 
 
-def serve(address: str) -> None:
+def serve(address: str, traced: bool = False) -> None:
     """The server's loop: listen, import PRELOADED, then fork one child per job request.
 
     It listens before it imports, so that `start` returns at once and the first jobs wait in
-    the queue for the imports (seconds) instead of running without the server."""
+    the queue for the imports (seconds) instead of running without the server. A traced
+    server runs under strace (`start`): each child is told where its part of the trace begins."""
+    trace = os.environ[_tracing().TRACE_ENV] if traced else None
     ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)  # gone with its snakemake
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind("\0" + address)
@@ -145,9 +153,16 @@ def serve(address: str) -> None:
             continue
         sys.stdout.flush()  # nothing of the server's own output may reach a job's streams
         sys.stderr.flush()
+        # the trace before the fork holds nothing of the child's (strace writes a call's line
+        # once the call has been made)
+        offset = os.path.getsize(trace) if trace is not None else 0
         child = os.fork()
         if child == 0:
             listener.close()
+            if trace is not None:
+                tracing = _tracing()
+                request["env"][tracing.TRACE_ENV] = trace
+                request["env"][tracing.TRACE_ROOT_ENV] = f"{os.getpid()}:{offset}"
             _child(conn, request, fds)  # never returns
         print(f"job {Path(request['argv'][0]).name}: pid {child}", flush=True)
         for fd in fds:
@@ -223,32 +238,65 @@ def _die_with_client(conn: socket.socket) -> None:
     os.kill(os.getpid(), signal.SIGKILL)
 
 
+def _tracing() -> Any:
+    """arcbench.infra.tracing, imported where a traced server needs it: not in `delegate`,
+    which every job runs before its own imports."""
+    from arcbench.infra import tracing
+
+    return tracing
+
+
 @dataclass
 class Server:
-    """A running job server, the address its jobs reach it at, and its log."""
+    """A running job server, the address its jobs reach it at, its log and (traced) trace."""
 
     process: subprocess.Popen[bytes]
     address: str
     log: Path
+    trace: Path | None = None
 
     def stop(self) -> None:
+        """Stop it (a traced server goes with its strace) and remove its trace."""
         if self.process.poll() is None:
             self.process.terminate()
-            self.process.wait()
+            try:
+                self.process.wait(timeout=_READY_S)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        if self.trace is not None:
+            self.trace.unlink(missing_ok=True)
 
 
-def start(log: Path) -> Server:
-    """Start a server for this process's jobs (its address in ADDRESS_ENV), once it listens."""
+def _die_with_parent() -> None:
+    ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+def start(log: Path, traced: bool = False) -> Server:
+    """Start a server for this process's jobs, once it listens: its address in ADDRESS_ENV,
+    or for a traced server, which runs under strace for the traced jobs, TRACED_ADDRESS_ENV.
+    (A traced server needs strace: without it, `TracingUnavailable` says so.)"""
     address = f"arcbench-job-server-{os.getpid()}-{os.urandom(4).hex()}"
+    # this module by its name (not `-m`, which would run a second copy as __main__, whose
+    # `_imported` the jobs' `job_imported` would not see)
+    command = [sys.executable, "-c", f"from {__name__} import serve; serve({address!r}, {traced})"]
+    env, trace = dict(os.environ), None
+    if traced:
+        tracing = _tracing()
+        fd, name = tempfile.mkstemp(prefix="arcbench-server-", suffix=".strace")
+        os.close(fd)
+        trace = Path(name)
+        command = [*tracing.strace_command(trace, tracing.SERVER_SYSCALLS, True), *command]
+        env[tracing.TRACE_ENV] = name
     log.parent.mkdir(parents=True, exist_ok=True)
     with log.open("wb") as out:
         process = subprocess.Popen(
-            # this module by its name (not `-m`, which would run a second copy as __main__,
-            # whose `_imported` the jobs' `job_imported` would not see)
-            [sys.executable, "-c", f"from {__name__} import serve; serve({address!r})"],
+            command,
             stdin=subprocess.DEVNULL,
             stdout=out,
             stderr=subprocess.STDOUT,
+            env=env,
+            preexec_fn=_die_with_parent,  # strace too: it would outlive its snakemake
         )
     deadline = time.monotonic() + _READY_S
     while True:
@@ -259,9 +307,11 @@ def start(log: Path) -> Server:
         except OSError:
             if process.poll() is not None or time.monotonic() > deadline:
                 process.kill()
+                if trace is not None:
+                    trace.unlink(missing_ok=True)
                 raise RuntimeError(f"the job server did not start; see {log}") from None
             time.sleep(0.05)
         finally:
             probe.close()
-    os.environ[ADDRESS_ENV] = address
-    return Server(process, address, log)
+    os.environ[TRACED_ADDRESS_ENV if traced else ADDRESS_ENV] = address
+    return Server(process, address, log, trace)

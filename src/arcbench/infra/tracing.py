@@ -36,10 +36,18 @@ from arcbench.infra.store import Store, sha256_file
 from arcbench.layout import role_of
 
 TRACE_ENV = "ARCBENCH_TRACE"
+# In a job that a traced job server forked (arcbench.infra.jobserver): `<pid>:<offset>`, the
+# job's process and where the server's trace stood before the fork.
+TRACE_ROOT_ENV = "ARCBENCH_TRACE_ROOT"
 MARKER = "/arcbench-trace-marker/end-of-job-body"
 SYSCALLS = "trace=open,openat,openat2"
+# A traced job server's trace also records every new process and thread, so that each job's
+# part of the one trace is the lines of its own process tree.
+SERVER_SYSCALLS = SYSCALLS + ",clone,clone3,fork,vfork"
 # `<pid> openat(AT_FDCWD</cwd>, "rel", O_RDONLY) = 3</abs/path>`, or its `<... resumed>` tail.
 _OPENED = re.compile(r"\b(?:open|openat|openat2)\b.*=\s+\d+<(?P<path>[^>]*)>\s*$")
+# `<pid> clone(...) = <new pid>`, `<pid> clone3(...) = <new tid>` or their `<... resumed>` tails.
+_SPAWNED = re.compile(r"^(?P<pid>\d+)\s+(?:<\.\.\. )?(?:clone3?|v?fork)\b.*=\s+(?P<new>\d+)\s*$")
 _WAIT_S = 30.0
 
 Producers = Callable[[str], list[tuple[str, dict[str, Any]]]]
@@ -49,10 +57,61 @@ class TracingUnavailable(ArcbenchError):
     """strace is missing or cannot trace here; a traced job cannot run without it."""
 
 
-def active() -> Path | None:
-    """The trace file of this process, when it runs under strace for a job."""
+@dataclass(frozen=True)
+class Trace:
+    """Where a traced job's opens are: its own trace file, or - for a job that a traced job
+    server forked - the server's, of which the job's part is the lines of its process tree
+    (`root`, its threads and children) after `offset`."""
+
+    path: Path
+    root: int | None = None
+    offset: int = 0
+
+    @property
+    def shared(self) -> bool:
+        """Whether the file is a job server's (it outlives the job), not the job's own."""
+        return self.root is not None
+
+
+def active() -> Trace | None:
+    """The trace of this process, when it runs under strace for a job."""
     value = os.environ.get(TRACE_ENV)
-    return Path(value) if value else None
+    if not value:
+        return None
+    root = os.environ.get(TRACE_ROOT_ENV)
+    if root is None:
+        return Trace(Path(value))
+    pid, offset = root.split(":")
+    return Trace(Path(value), int(pid), int(offset))
+
+
+def strace_command(trace: Path, syscalls: str = SYSCALLS, stoppable: bool = False) -> list[str]:
+    """The strace command line before the traced program: every process and thread (`-f`), the
+    resolved path of each new descriptor (`-y`), written to `trace`. --seccomp-bpf: only the
+    traced calls stop the process, so torch's thread traffic runs free. `stoppable`: strace
+    ends on SIGTERM (`-I1`; by default it blocks it while it runs a program), detaching what
+    it traces - a job server's stop. A job still running then never finds its end marker in
+    the trace, so it fails rather than pass half-traced."""
+    strace = shutil.which("strace")
+    if strace is None:
+        raise TracingUnavailable(
+            "this job records the files it opens for the leakage audit and needs strace "
+            "(Debian/Ubuntu: apt-get install strace); it was not found on PATH"
+        )
+    stop = ["-I1"] if stoppable else []
+    return [
+        strace,
+        "-f",
+        "-qq",
+        "-y",
+        *stop,
+        "--seccomp-bpf",
+        "-e",
+        syscalls,
+        "-o",
+        str(trace),
+        "--",
+    ]
 
 
 def ensure_traced() -> None:
@@ -62,19 +121,14 @@ def ensure_traced() -> None:
     """
     if active() is not None:
         return
-    strace = shutil.which("strace")
-    if strace is None:
-        raise TracingUnavailable(
-            "this job records the files it opens for the leakage audit and needs strace "
-            "(Debian/Ubuntu: apt-get install strace); it was not found on PATH"
-        )
     fd, trace = tempfile.mkstemp(prefix="arcbench-", suffix=".strace")
     os.close(fd)
+    argv = strace_command(Path(trace))
     sys.stdout.flush()
     sys.stderr.flush()
-    # --seccomp-bpf: only the traced calls stop the process, so torch's thread traffic runs free.
-    argv = [strace, "-f", "-qq", "-y", "--seccomp-bpf", "-e", SYSCALLS, "-o", trace, "--"]
-    os.execve(strace, [*argv, sys.executable, *sys.orig_argv[1:]], {**os.environ, TRACE_ENV: trace})
+    os.execve(
+        argv[0], [*argv, sys.executable, *sys.orig_argv[1:]], {**os.environ, TRACE_ENV: trace}
+    )
 
 
 def mark_end() -> None:
@@ -83,11 +137,16 @@ def mark_end() -> None:
         os.close(os.open(MARKER, os.O_RDONLY))
 
 
-def read_opens(trace: Path) -> list[str]:
-    """Resolved paths opened for reading before the marker, in first-open order, deduplicated."""
+def read_opens(trace: Path, root: int | None = None, offset: int = 0) -> list[str]:
+    """Resolved paths opened for reading before the marker, in first-open order, deduplicated:
+    all of the file's, or with `root`, those of that process's tree after byte `offset`."""
     deadline = time.monotonic() + _WAIT_S
     while True:  # strace writes the marker line soon after the call; wait until it is there
-        lines = trace.read_text(errors="replace").splitlines()
+        with open(trace, "rb") as handle:
+            handle.seek(offset)
+            lines = handle.read().decode(errors="replace").splitlines()
+        if root is not None:
+            lines = _tree_lines(lines, root)
         end = next((i for i, line in enumerate(lines) if MARKER in line), None)
         if end is not None:
             break
@@ -105,6 +164,33 @@ def read_opens(trace: Path) -> list[str]:
         if not path.endswith(" (deleted)"):
             seen.setdefault(module_source(path), None)
     return list(seen)
+
+
+def _tree_lines(lines: list[str], root: int) -> list[str]:
+    """The lines of `root` and of every process and thread it started, directly or not.
+
+    The tree is built from all the spawn lines first: strace may print a new thread's calls
+    before the `<... clone resumed> = <tid>` line of the call that made it. A pid of the tree
+    that ended and was given to an unrelated process before the job's end (the kernel hands
+    pids out in turn, so only after all others) would add that process's opens: a leak the
+    job did not commit can be reported, none that it did can be missed."""
+    children: dict[int, list[int]] = {}
+    for line in lines:
+        spawned = _SPAWNED.match(line)
+        if spawned is not None:
+            children.setdefault(int(spawned["pid"]), []).append(int(spawned["new"]))
+    tree, todo = set(), [root]
+    while todo:
+        pid = todo.pop()
+        if pid not in tree:
+            tree.add(pid)
+            todo.extend(children.get(pid, ()))
+    return [line for line in lines if _pid(line) in tree]
+
+
+def _pid(line: str) -> int | None:
+    head = line.partition(" ")[0]
+    return int(head) if head.isdigit() else None
 
 
 def module_source(path: str) -> str:
