@@ -227,15 +227,16 @@ def test_untraced_scripts_delegate_before_their_imports() -> None:
         assert ast.unparse(call) == "delegate(snakemake)", name
 
 
-def test_the_smoke_build_ran_its_untraced_jobs_in_the_job_server(smoke) -> None:
-    """The smoke build runs with config `job_server: true`: its untraced jobs were forked by the
-    server, its traced ones ran under strace in processes of their own; the server preloads
-    torch for every job, and a record says how torch ran only for the jobs that used it."""
+def test_the_smoke_build_ran_its_jobs_in_the_job_servers(smoke) -> None:
+    """The smoke build runs with config `job_server: true`: every job was forked by a server,
+    the traced ones by the server under strace (their records list what they opened); the
+    servers preload torch for every job, and a record says how torch ran only for the jobs
+    that used it."""
     latest = [record for _, record in Records(Store(smoke.store)).latest()]
-    served = {r["rule"] for r in latest if r["process"]["job_server"]}
+    assert [r["rule"] for r in latest if not r["process"]["job_server"]] == []
     traced = {r["rule"] for r in latest if "opened" in r}
-    assert {"dataset", "train_predictor", "candidate_pool", "summary"} <= served
-    assert {"score", "masking_episodes"} <= traced and not served & traced
+    assert {"score", "masking_episodes", "probe_features"} <= traced
     torchless = [r for r in latest if r["rule"] in ("candidate_pool", "candidate_costs", "summary")]
     assert torchless and all(r["torch"] is None for r in torchless)
-    assert "job " in (smoke.workdir / "logs" / "job_server.log").read_text()
+    for log in ("job_server.log", "job_server_traced.log"):
+        assert "job " in (smoke.workdir / "logs" / log).read_text()
