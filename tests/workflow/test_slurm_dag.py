@@ -112,7 +112,8 @@ def test_the_audit_chain_runs_on_slurm_with_the_local_builds_bytes_and_provenanc
     )
     assert len(killed) == 1 and finished[killed[0]]["JobState"] == "CANCELLED"
     assert f"SLURM-job '{killed[0]}' failed, SLURM status is: 'CANCELLED'" in log
-    # the records: written inside a completed SLURM job, same provenance as the local build
+    # the records: written inside a completed SLURM job, same provenance as the local build,
+    # and the same bytes, though the local build's jobs ran in its job servers
     smoke_records, records = Records(Store(smoke.store)), Records(Store(wf.store))
     assert len(rebuilt) == 10 and set(rebuilt) <= set(map(str, files))  # pool 3, scores 4, 3
     for path in rebuilt:
@@ -123,6 +124,8 @@ def test_the_audit_chain_runs_on_slurm_with_the_local_builds_bytes_and_provenanc
         job_id = record["host"]["slurm_job"]
         assert job_id in submitted and job_id != killed[0], path
         assert finished[job_id]["JobState"] == "COMPLETED" and local["host"]["slurm_job"] is None
+        # a cluster job starts as before, not in a job server (the local build's were forked)
+        assert not record["process"]["job_server"] and local["process"]["job_server"], path
         assert {k: record[k] for k in PROVENANCE} == {k: local[k] for k in PROVENANCE}, path
     with chdir(work):
         tree = wf.arcbench("prov", TARGET)
