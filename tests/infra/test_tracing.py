@@ -21,7 +21,12 @@ TRACE = """\
 101 openat(AT_FDCWD</w>, "missing", O_RDONLY) = -1 ENOENT (No such file or directory)
 101 openat(AT_FDCWD</w>, "gone", O_RDONLY) = 7</w/tmp/gone (deleted)>
 101 openat(AT_FDCWD</w>, "results/candidates/wall/test/anchors.parquet", O_RDONLY) = 3</w/results/candidates/wall/test/anchors.parquet>
-101 openat(AT_FDCWD</w>, "{marker}", O_RDONLY) = -1 ENOENT (No such file or directory)
+104 openat(AT_FDCWD</w>, "logs/score.log", O_WRONLY|O_CREAT|O_APPEND|O_CLOEXEC, 0666 <unfinished ...>
+101 openat(AT_FDCWD</w>, "missing-too", O_RDONLY) = -1 ENOENT (No such file or directory)
+104 <... openat resumed>) = 6</w/logs/score.log>
+101 openat(AT_FDCWD</w>, "{marker}", O_RDONLY <unfinished ...>
+104 openat(AT_FDCWD</w>, "a-dir", O_RDONLY|O_DIRECTORY) = 7</w/a-dir>
+101 <... openat resumed>) = -1 ENOENT (No such file or directory)
 101 openat(AT_FDCWD</w>, "results/candidates/wall/test/costs.parquet", O_RDONLY) = 3</w/results/candidates/wall/test/costs.parquet>
 """
 
@@ -32,7 +37,8 @@ def test_read_opens_keeps_reads_before_the_marker(tmp_path: Path) -> None:
     assert tracing.read_opens(trace) == [
         "/w/results/candidates/wall/test/anchors.parquet",  # once, though opened twice
         "/w/results/models/wall/dinov2/encoder.pth",  # from the resumed line
-    ]  # writes, directories, failures, deleted files and opens after the marker are not reads
+    ]  # writes (also one whose line another call interrupted), directories, failures, deleted
+    # files and opens after the marker (also one whose line was interrupted) are not reads
 
 
 # A traced job server's trace: 200 is the server, 300 and 400 the jobs it forked; 300 starts a

@@ -46,6 +46,10 @@ SYSCALLS = "trace=open,openat,openat2"
 SERVER_SYSCALLS = SYSCALLS + ",clone,clone3,fork,vfork"
 # `<pid> openat(AT_FDCWD</cwd>, "rel", O_RDONLY) = 3</abs/path>`, or its `<... resumed>` tail.
 _OPENED = re.compile(r"\b(?:open|openat|openat2)\b.*=\s+\d+<(?P<path>[^>]*)>\s*$")
+# A call that another process's call interrupted in the trace: `<pid> openat(... <unfinished ...>`,
+# later `<pid> <... openat resumed>) = 3</abs/path>`.
+_UNFINISHED = " <unfinished ...>"
+_RESUMED = re.compile(r"^(?P<pid>\d+)\s+<\.\.\. \w+ resumed>(?P<rest>.*)$")
 # `<pid> clone(...) = <new pid>`, `<pid> clone3(...) = <new tid>` or their `<... resumed>` tails.
 _SPAWNED = re.compile(r"^(?P<pid>\d+)\s+(?:<\.\.\. )?(?:clone3?|v?fork)\b.*=\s+(?P<new>\d+)\s*$")
 _WAIT_S = 30.0
@@ -144,7 +148,7 @@ def read_opens(trace: Path, root: int | None = None, offset: int = 0) -> list[st
     while True:  # strace writes the marker line soon after the call; wait until it is there
         with open(trace, "rb") as handle:
             handle.seek(offset)
-            lines = handle.read().decode(errors="replace").splitlines()
+            lines = _joined(handle.read().decode(errors="replace").splitlines())
         if root is not None:
             lines = _tree_lines(lines, root)
         end = next((i for i, line in enumerate(lines) if MARKER in line), None)
@@ -164,6 +168,23 @@ def read_opens(trace: Path, root: int | None = None, offset: int = 0) -> list[st
         if not path.endswith(" (deleted)"):
             seen.setdefault(module_source(path), None)
     return list(seen)
+
+
+def _joined(lines: list[str]) -> list[str]:
+    """Each interrupted call as one line, where it completed: its start (the flags: a write is
+    not a read) joined to its resumed tail (the result and the path). strace interrupts a
+    call's line whenever another traced process's call comes between its start and its end."""
+    started: dict[str, str] = {}
+    joined = []
+    for line in lines:
+        if line.endswith(_UNFINISHED):
+            started[line.partition(" ")[0]] = line.removesuffix(_UNFINISHED)
+            continue
+        resumed = _RESUMED.match(line)
+        if resumed is not None and resumed["pid"] in started:
+            line = started.pop(resumed["pid"]) + resumed["rest"]
+        joined.append(line)
+    return joined
 
 
 def _tree_lines(lines: list[str], root: int) -> list[str]:
