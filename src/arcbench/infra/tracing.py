@@ -31,6 +31,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from arcbench.infra import strace_text
 from arcbench.infra.errors import ArcbenchError
 from arcbench.infra.store import Store, sha256_file
 from arcbench.layout import role_of
@@ -46,12 +47,6 @@ SYSCALLS = "trace=open,openat,openat2"
 SERVER_SYSCALLS = SYSCALLS + ",clone,clone3,fork,vfork"
 # `<pid> openat(AT_FDCWD</cwd>, "rel", O_RDONLY) = 3</abs/path>`, or its `<... resumed>` tail.
 _OPENED = re.compile(r"\b(?:open|openat|openat2)\b.*=\s+\d+<(?P<path>[^>]*)>\s*$")
-# A call that another process's call interrupted in the trace: `<pid> openat(... <unfinished ...>`,
-# later `<pid> <... openat resumed>) = 3</abs/path>`.
-_UNFINISHED = " <unfinished ...>"
-_RESUMED = re.compile(r"^(?P<pid>\d+)\s+<\.\.\. \w+ resumed>(?P<rest>.*)$")
-# `<pid> clone(...) = <new pid>`, `<pid> clone3(...) = <new tid>` or their `<... resumed>` tails.
-_SPAWNED = re.compile(r"^(?P<pid>\d+)\s+(?:<\.\.\. )?(?:clone3?|v?fork)\b.*=\s+(?P<new>\d+)\s*$")
 _WAIT_S = 30.0
 
 Producers = Callable[[str], list[tuple[str, dict[str, Any]]]]
@@ -148,9 +143,9 @@ def read_opens(trace: Path, root: int | None = None, offset: int = 0) -> list[st
     while True:  # strace writes the marker line soon after the call; wait until it is there
         with open(trace, "rb") as handle:
             handle.seek(offset)
-            lines = _joined(handle.read().decode(errors="replace").splitlines())
+            lines = strace_text.joined(handle.read().decode(errors="replace").splitlines())
         if root is not None:
-            lines = _tree_lines(lines, root)
+            lines = strace_text.tree_lines(lines, root)
         end = next((i for i, line in enumerate(lines) if MARKER in line), None)
         if end is not None:
             break
@@ -168,50 +163,6 @@ def read_opens(trace: Path, root: int | None = None, offset: int = 0) -> list[st
         if not path.endswith(" (deleted)"):
             seen.setdefault(module_source(path), None)
     return list(seen)
-
-
-def _joined(lines: list[str]) -> list[str]:
-    """Each interrupted call as one line, where it completed: its start (the flags: a write is
-    not a read) joined to its resumed tail (the result and the path). strace interrupts a
-    call's line whenever another traced process's call comes between its start and its end."""
-    started: dict[str, str] = {}
-    joined = []
-    for line in lines:
-        if line.endswith(_UNFINISHED):
-            started[line.partition(" ")[0]] = line.removesuffix(_UNFINISHED)
-            continue
-        resumed = _RESUMED.match(line)
-        if resumed is not None and resumed["pid"] in started:
-            line = started.pop(resumed["pid"]) + resumed["rest"]
-        joined.append(line)
-    return joined
-
-
-def _tree_lines(lines: list[str], root: int) -> list[str]:
-    """The lines of `root` and of every process and thread it started, directly or not.
-
-    The tree is built from all the spawn lines first: strace may print a new thread's calls
-    before the `<... clone resumed> = <tid>` line of the call that made it. A pid of the tree
-    that ended and was given to an unrelated process before the job's end (the kernel hands
-    pids out in turn, so only after all others) would add that process's opens: a leak the
-    job did not commit can be reported, none that it did can be missed."""
-    children: dict[int, list[int]] = {}
-    for line in lines:
-        spawned = _SPAWNED.match(line)
-        if spawned is not None:
-            children.setdefault(int(spawned["pid"]), []).append(int(spawned["new"]))
-    tree, todo = set(), [root]
-    while todo:
-        pid = todo.pop()
-        if pid not in tree:
-            tree.add(pid)
-            todo.extend(children.get(pid, ()))
-    return [line for line in lines if _pid(line) in tree]
-
-
-def _pid(line: str) -> int | None:
-    head = line.partition(" ")[0]
-    return int(head) if head.isdigit() else None
 
 
 def module_source(path: str) -> str:
