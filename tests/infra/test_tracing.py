@@ -46,6 +46,7 @@ def test_read_opens_keeps_reads_before_the_marker(tmp_path: Path) -> None:
 SERVER_TRACE = """\
 200 openat(AT_FDCWD</w>, "/w/before.txt", O_RDONLY) = 3</w/before.txt>
 300 openat(AT_FDCWD</w>, "/w/an-earlier-300.txt", O_RDONLY) = 3</w/an-earlier-300.txt>
+1300 openat(AT_FDCWD</w>, "/w/split.txt", O_RDONLY) = 3</w/split.txt>
 {offset}200 clone(child_stack=NULL, flags=CLONE_CHILD_CLEARTID|SIGCHLD, child_tidptr=0x1) = 300
 300 clone3({{flags=CLONE_VM|CLONE_THREAD, exit_signal=0}} <unfinished ...>
 301 openat(AT_FDCWD</w>, "/w/thread.txt", O_RDONLY) = 4</w/thread.txt>
@@ -72,6 +73,10 @@ def test_a_served_job_reads_its_own_process_tree_of_the_shared_trace(tmp_path: P
     opens = tracing.read_opens(trace, 300, len(head.encode()))
     assert opens == ["/w/thread.txt", "/w/grandchild.txt", "/w/main.txt"]
     assert tracing.read_opens(trace, 400, len(head.encode())) == ["/w/other-job.txt"]
+    # an offset inside a line (the server's trace grows as it is read): from the next line on
+    last = head.splitlines()[-1]  # `1300 openat(...`, cut after its 1: it would read as pid 300
+    inside = len(head.encode()) - len(last)
+    assert tracing.read_opens(trace, 300, inside) == opens
 
 
 def test_a_module_read_from_its_cache_or_its_source_is_the_same_read(tmp_path: Path) -> None:

@@ -142,8 +142,11 @@ def read_opens(trace: Path, root: int | None = None, offset: int = 0) -> list[st
     deadline = time.monotonic() + _WAIT_S
     while True:  # strace writes the marker line soon after the call; wait until it is there
         with open(trace, "rb") as handle:
-            handle.seek(offset)
-            lines = strace_text.joined(handle.read().decode(errors="replace").splitlines())
+            handle.seek(max(offset - 1, 0))
+            text = handle.read()
+        if offset > 0:  # from the first whole line: `offset` may fall inside one
+            text = text[text.find(b"\n") + 1 :]
+        lines = strace_text.joined(text.decode(errors="replace").splitlines())
         if root is not None:
             lines = strace_text.tree_lines(lines, root)
         end = next((i for i, line in enumerate(lines) if MARKER in line), None)
