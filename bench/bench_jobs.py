@@ -7,7 +7,7 @@ build, which a run pays once. A traced variant (`trace: True`, as the score jobs
 re-execution. A third variant imports what a closed-loop episode job imports before its body
 (torch, the simulators, the planner), against another raw limit: one fork of an interpreter that
 has already imported them, the least a job could cost if a warm process started each job; a
-fourth runs that variant through the workflow's job server, which is such a process
+fourth runs that variant through the workflow's job servers (its own `jobserver.smk` hooks), which are such processes
 (`arcbench.infra.jobserver`; see docs/performance.md). The throwaway workflow carries the
 workflow's own Snakemake defaults (`profiles/default`: its job selector), so a job costs what it
 costs in the DAG. The raw limit
@@ -45,19 +45,8 @@ rule noop:
         "noop.py"
 """
 
-# The workflow's own job server hooks (workflow/rules/jobserver.smk), for the served variant.
-SERVER_HOOKS = """
-from pathlib import Path
-from arcbench.infra.jobserver import start
-
-SERVERS = []
-
-onstart:
-    SERVERS.append(start(Path("job_server.log")))
-
-onsuccess:
-    SERVERS[0].stop()
-"""
+# The workflow's own job server hooks, for the served variant (`--config job_server=True`).
+SERVER_HOOKS = f'include: "{PROFILES.parent / "workflow/rules/jobserver.smk"}"\n'
 DELEGATE = """from arcbench.infra.jobserver import delegate
 delegate(snakemake)
 """
@@ -105,7 +94,8 @@ def _run(folder: Path, jobs: int, trace: bool, imports: str, served: bool) -> fl
     (work / "noop.py").write_text(SCRIPT.format(delegate=delegate, imports=imports))
     shutil.copytree(PROFILES, work / "profiles")
     snakemake = Path(sys.executable).parent / "snakemake"
-    command = [str(snakemake), "--cores", "1", "--quiet", "--config", f"store={work / 'store'}"]
+    config = [f"store={work / 'store'}", f"job_server={served}"]
+    command = [str(snakemake), "--cores", "1", "--quiet", "--config", *config]
     start = time.perf_counter()
     subprocess.run(command, cwd=work, check=True, capture_output=True)
     return time.perf_counter() - start

@@ -4,8 +4,8 @@ Timings never enter a DAG artifact (a rebuild must give the same bytes), so they
 the fact from what the run left: the run records in the store (every job's body, start to end)
 and the `benchmark:` files Snakemake writes for the rules that have one (CPU seconds and peak
 resident memory of the job's process tree), or for a job the job server forked, its record's
-own measurements. `arcbench timings` prints them; `arcbench estimate`
-scales the same jobs to another scale.
+own measurements. `arcbench timings` prints them; `arcbench estimate` scales the same jobs to
+another scale.
 """
 
 from __future__ import annotations

@@ -4,6 +4,7 @@
 # when the run ends; they also end with this process if it dies.
 import os
 import shutil
+from pathlib import Path
 
 from arcbench.infra.jobserver import ADDRESS_ENV as JOB_SERVER_ADDRESS
 from arcbench.infra.jobserver import TRACED_ADDRESS_ENV as TRACED_JOB_SERVER_ADDRESS
@@ -25,11 +26,14 @@ onstart:
             JOB_SERVERS.append(start_job_server(log, traced=True))
 
 
-onsuccess:
+def stop_job_servers():
     for server in JOB_SERVERS:
         server.stop()
+
+
+onsuccess:
+    stop_job_servers()
 
 
 onerror:
-    for server in JOB_SERVERS:
-        server.stop()
+    stop_job_servers()

@@ -252,8 +252,9 @@ def job(smk: Any) -> Iterator[Job]:
                         os.unlink(out)
                 raise
     finally:
-        if trace is not None and not trace.shared:  # on every exit path: a failed job leaves
-            trace.path.unlink(missing_ok=True)  # no trace file behind (a server's outlives it)
+        # on every exit path: a failed job leaves no trace file behind (a server's outlives it)
+        if trace is not None and not trace.shared:
+            trace.path.unlink(missing_ok=True)
 
 
 def _note_threads(current: Job, smk: Any, trace: tracing.Trace | None) -> None:
