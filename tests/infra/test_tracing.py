@@ -5,11 +5,12 @@ from __future__ import annotations
 import importlib.util
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
 
-from arcbench.infra import tracing
+from arcbench.infra import jobserver, tracing
 from arcbench.infra.store import Store, sha256_file
 
 TRACE = """\
@@ -160,9 +161,15 @@ def test_only_the_jobs_own_kept_units_are_left_out(tmp_path: Path) -> None:
     ]
 
 
-def test_missing_strace_is_a_clear_error(tmp_path: Path, monkeypatch) -> None:
+def test_missing_strace_is_a_clear_error_and_leaves_no_trace_file(
+    tmp_path: Path, monkeypatch
+) -> None:
     monkeypatch.delenv(tracing.TRACE_ENV, raising=False)
-    monkeypatch.setenv("PATH", str(tmp_path))
+    monkeypatch.setenv("PATH", str(tmp_path / "bin"))
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     with pytest.raises(tracing.TracingUnavailable, match="needs strace"):
         tracing.ensure_traced()
+    with pytest.raises(tracing.TracingUnavailable, match="needs strace"):
+        jobserver.start(tmp_path / "server.log", traced=True)
     assert os.environ.get(tracing.TRACE_ENV) is None
+    assert list(tmp_path.iterdir()) == []

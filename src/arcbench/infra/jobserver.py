@@ -40,7 +40,6 @@ import socket
 import struct
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 import traceback
@@ -135,7 +134,8 @@ def serve(address: str, traced: bool = False) -> None:
     the queue for the imports (seconds) instead of running without the server. A traced
     server runs under strace (`start`): each child is told where its part of the trace begins."""
     trace = os.environ[_tracing().TRACE_ENV] if traced else None
-    ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)  # gone with its snakemake
+    if traced:  # its parent is strace, which dies with snakemake (`start`); so must it
+        _die_with_parent()
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind("\0" + address)
     listener.listen(256)
@@ -283,11 +283,9 @@ def start(log: Path, traced: bool = False) -> Server:
     env, trace = dict(os.environ), None
     if traced:
         tracing = _tracing()
-        fd, name = tempfile.mkstemp(prefix="arcbench-server-", suffix=".strace")
-        os.close(fd)
-        trace = Path(name)
-        command = [*tracing.strace_command(trace, tracing.SERVER_SYSCALLS, True), *command]
-        env[tracing.TRACE_ENV] = name
+        strace, trace = tracing.strace_command("arcbench-server-", tracing.SERVER_SYSCALLS, True)
+        command = [*strace, *command]
+        env[tracing.TRACE_ENV] = str(trace)
     log.parent.mkdir(parents=True, exist_ok=True)
     with log.open("wb") as out:
         process = subprocess.Popen(

@@ -84,19 +84,25 @@ def active() -> Trace | None:
     return Trace(Path(value), int(pid), int(offset))
 
 
-def strace_command(trace: Path, syscalls: str = SYSCALLS, stoppable: bool = False) -> list[str]:
-    """The strace command line before the traced program: every process and thread (`-f`), the
-    resolved path of each new descriptor (`-y`), written to `trace`. --seccomp-bpf: only the
-    traced calls stop the process, so torch's thread traffic runs free. `stoppable`: strace
-    ends on SIGTERM (`-I1`; by default it blocks it while it runs a program), detaching what
-    it traces - a job server's stop. A job still running then never finds its end marker in
-    the trace, so it fails rather than pass half-traced."""
+def strace_command(
+    prefix: str, syscalls: str = SYSCALLS, stoppable: bool = False
+) -> tuple[list[str], Path]:
+    """The strace command line before the traced program, and the new (empty) temporary file
+    it writes the trace to, named `prefix`*.strace; the file is made only once strace is
+    known to be there, so a missing strace leaves nothing behind. Every process and thread
+    (`-f`), the resolved path of each new descriptor (`-y`). --seccomp-bpf: only the traced
+    calls stop the process, so torch's thread traffic runs free. `stoppable`: strace ends on
+    SIGTERM (`-I1`; by default it blocks it while it runs a program), detaching what it traces
+    - a job server's stop. A job still running then never finds its end marker in the trace,
+    so it fails rather than pass half-traced."""
     strace = shutil.which("strace")
     if strace is None:
         raise TracingUnavailable(
             "this job records the files it opens for the leakage audit and needs strace "
             "(Debian/Ubuntu: apt-get install strace); it was not found on PATH"
         )
+    fd, trace = tempfile.mkstemp(prefix=prefix, suffix=".strace")
+    os.close(fd)
     stop = ["-I1"] if stoppable else []
     return [
         strace,
@@ -108,9 +114,9 @@ def strace_command(trace: Path, syscalls: str = SYSCALLS, stoppable: bool = Fals
         "-e",
         syscalls,
         "-o",
-        str(trace),
+        trace,
         "--",
-    ]
+    ], Path(trace)
 
 
 def ensure_traced() -> None:
@@ -120,13 +126,11 @@ def ensure_traced() -> None:
     """
     if active() is not None:
         return
-    fd, trace = tempfile.mkstemp(prefix="arcbench-", suffix=".strace")
-    os.close(fd)
-    argv = strace_command(Path(trace))
+    argv, trace = strace_command("arcbench-")
     sys.stdout.flush()
     sys.stderr.flush()
     os.execve(
-        argv[0], [*argv, sys.executable, *sys.orig_argv[1:]], {**os.environ, TRACE_ENV: trace}
+        argv[0], [*argv, sys.executable, *sys.orig_argv[1:]], {**os.environ, TRACE_ENV: str(trace)}
     )
 
 
