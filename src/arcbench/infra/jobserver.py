@@ -65,6 +65,7 @@ PRELOADED = (
 )
 _PR_SET_PDEATHSIG = 1
 _READY_S = 60.0  # to start an interpreter and listen (the imports come after)
+_STOP_S = 60.0  # for a terminated server (a traced one: its strace, which detaches) to exit
 _HEADER = struct.Struct("!I")
 _STATUS = struct.Struct("!i")
 _imported: set[str] | None = None  # in a child: top-level modules the job's code imported
@@ -260,7 +261,7 @@ class Server:
         if self.process.poll() is None:
             self.process.terminate()
             try:
-                self.process.wait(timeout=_READY_S)
+                self.process.wait(timeout=_STOP_S)
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait()
