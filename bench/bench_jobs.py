@@ -7,12 +7,12 @@ build, which a run pays once. A traced variant (`trace: True`, as the score jobs
 re-execution. A third variant imports what a closed-loop episode job imports before its body
 (torch, the simulators, the planner), against another raw limit: one fork of an interpreter that
 has already imported them, the least a job could cost if a warm process started each job; a
-fourth runs that variant through the workflow's job servers (its own `jobserver.smk` hooks), which are such processes
-(`arcbench.infra.jobserver`; see docs/performance.md). The throwaway workflow carries the
-workflow's own Snakemake defaults (`profiles/default`: its job selector), so a job costs what it
-costs in the DAG. The raw limit
-is one bare interpreter start (`python -c pass`): no job can cost less than the process it runs
-in. Rows are in jobs/s, so the ratio is raw start / job cost.
+fourth runs that variant through the workflow's job servers, which are such processes (its own
+`jobserver.smk` hooks; `arcbench.infra.jobserver`, docs/performance.md). The throwaway workflow
+carries the workflow's own Snakemake defaults (`profiles/default`: its job selector), so a job
+costs what it costs in the DAG. The raw limit is one bare interpreter start (`python -c pass`):
+no job can cost less than the process it runs in. Rows are in jobs/s, so the ratio is raw
+start / job cost.
 """
 
 from __future__ import annotations
