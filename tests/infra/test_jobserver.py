@@ -9,6 +9,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import textwrap
 import time
 from collections.abc import Iterator
@@ -16,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from arcbench.infra import jobserver
+from arcbench.infra import jobserver, tracing
 
 # A job script as Snakemake runs one: `snakemake` stands for the object its preamble builds.
 JOB = """\
@@ -216,6 +217,18 @@ def test_a_stopped_traced_server_leaves_no_trace(tmp_path: Path) -> None:
     assert server.trace is not None and server.trace.is_file()
     server.stop()
     assert server.process.returncode is not None and not server.trace.exists()
+
+
+def test_a_traced_server_without_strace_is_a_clear_error_and_leaves_no_trace_file(
+    tmp_path: Path, monkeypatch
+) -> None:
+    before = os.environ.get(jobserver.TRACED_ADDRESS_ENV)
+    monkeypatch.setenv("PATH", str(tmp_path / "bin"))
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    with pytest.raises(tracing.TracingUnavailable, match="needs strace"):
+        jobserver.start(tmp_path / "server.log", traced=True)
+    assert os.environ.get(jobserver.TRACED_ADDRESS_ENV) == before
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_a_failing_job_fails_with_its_traceback(server: jobserver.Server, tmp_path: Path) -> None:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from arcbench.infra import jobserver, tracing
+from arcbench.infra import tracing
 from arcbench.infra.store import Store, sha256_file
 
 TRACE = """\
@@ -169,7 +169,5 @@ def test_missing_strace_is_a_clear_error_and_leaves_no_trace_file(
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     with pytest.raises(tracing.TracingUnavailable, match="needs strace"):
         tracing.ensure_traced()
-    with pytest.raises(tracing.TracingUnavailable, match="needs strace"):
-        jobserver.start(tmp_path / "server.log", traced=True)
     assert os.environ.get(tracing.TRACE_ENV) is None
     assert list(tmp_path.iterdir()) == []
