@@ -5,7 +5,7 @@ fraction of the machine's matmul rate a step reaches; what is left is the elemen
 (GELU, norms, AdamW), attention at the models' small head widths and the framework's dispatch.
 
 Shapes are the default config's (config.yaml): the encoder's masked-latent step at its batch, and
-the predictor's step at MetaWorld's dims (its longest job: 20 epochs), on one thread, as the
+the predictor's step at MetaWorld's dims (its longest job), on one thread, as the
 `train` rules run. Random data: speed does not depend on the values.
 """
 
@@ -17,7 +17,7 @@ import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from arcbench.infra.config import load_yaml
+from arcbench.infra.config import load_yaml, per_env
 from arcbench.models.dinov2 import ViTConfig
 from arcbench.models.official import FRAMESKIP, OFFICIAL_DIMS
 from arcbench.models.predictor_adaln import AdaLNConfig, AdaLNPredictor, ProprioEncoder
@@ -70,11 +70,13 @@ def _predictor(config: dict) -> Callable[[], object]:
     actions = rng.standard_normal((trajectories, frames - 1, FRAMESKIP * action))
     latents, prop, actions = (x.astype(np.float32) for x in (latents, prop, actions))
 
+    lr = per_env(lm["predictor_lr"], "metaworld")
+
     def steps() -> object:
         return train_predictor(
             latents, prop, actions,
             AdaLNPredictor(arch), ProprioEncoder(proprio, arch.proprio_emb_dim),
-            1, lm["predictor_batch"], lm["predictor_lr"], 0, lm["hist"], lm["rollout_steps"],
+            1, lm["predictor_batch"], lr, 0, lm["hist"], lm["rollout_steps"],
         )  # fmt: skip
 
     return steps

@@ -91,6 +91,19 @@ def test_training_budgets_are_set_once_or_per_env(config: dict) -> None:
     assert f"{key}': missing required key(s) ['wall']" in message
     assert f"{key}.pusht': expected a number >= 1, got 0" in message
     training["predictor_epochs"] = 6
+    lm = config["local_models"]
+    lm["predictor_lr"] = 0.001
+    validate(config, SCHEMA)
+    lm["predictor_lr"] = {"pointmaze": 0.001, "wall": 0.001, "pusht": 0.001, "metaworld": 0.003}
+    validate(config, SCHEMA)
+    assert per_env(lm["predictor_lr"], "metaworld") == 0.003
+    del lm["predictor_lr"]["wall"]
+    lm["predictor_lr"]["pusht"] = 0
+    message = _errors(config)
+    key = "key 'local_models.predictor_lr"
+    assert f"{key}': missing required key(s) ['wall']" in message
+    assert f"{key}.pusht': expected a number > 0, got 0" in message
+    lm["predictor_lr"] = 0.001
     training["undertraining_epochs"] = {"pusht": [1, 20], "metaworld": [1, 40]}
     validate(config, SCHEMA)
     assert per_env(training["undertraining_epochs"], "metaworld") == [1, 40]

@@ -513,9 +513,29 @@ properties:
         type: integer
         minimum: 1
       predictor_lr:
-        description: predictor learning rate
-        type: number
+        description: predictor learning rate, one for every env or one per env (chosen with its
+          epochs on development data)
+        type: [number, object]
         exclusiveMinimum: 0
+        additionalProperties: false
+        required: [pointmaze, wall, pusht, metaworld]
+        properties:
+          pointmaze:
+            description: PointMaze's predictor learning rate
+            type: number
+            exclusiveMinimum: 0
+          wall:
+            description: Wall's predictor learning rate
+            type: number
+            exclusiveMinimum: 0
+          pusht:
+            description: Push-T's predictor learning rate
+            type: number
+            exclusiveMinimum: 0
+          metaworld:
+            description: MetaWorld's predictor learning rate
+            type: number
+            exclusiveMinimum: 0
       predictor_batch:
         description: predictor batch (windows)
         type: integer

@@ -34,7 +34,7 @@ def predictor_settings(wildcards):
         "arch": lm["predictor"],
         "epochs": int(epochs) if epochs else default,
         "batch": lm["predictor_batch"],
-        "lr": lm["predictor_lr"],
+        "lr": per_env(lm["predictor_lr"], wildcards.env),
         "hist": lm["hist"],
         "rollout_steps": lm["rollout_steps"],
         "seed": config["seed"],
@@ -65,7 +65,7 @@ def swap_settings(wildcards):
             config["scales"][SCALE]["training"]["predictor_epochs"], wildcards.env
         ),
         "batch": lm["predictor_batch"],
-        "lr": lm["predictor_lr"],
+        "lr": per_env(lm["predictor_lr"], wildcards.env),
         "hist": lm["hist"],
         "rollout_steps": lm["rollout_steps"],
         "encode_batch": swap["encode_batch"],
