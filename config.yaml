@@ -294,9 +294,10 @@ scales:
     closed_loop: {seeds: [100, 101, 102], episodes: {pointmaze: 6, pusht: 6, wall: 6, metaworld: 2}, sweep_ks: [1, 2, 4, 6], confirm_ks: [1, 6], planner: {iterations: 5, samples: 64, elites: 8, horizon: 6}, diagnosis: {episodes: 3, planner: {iterations: 30, samples: 300, elites: 10, horizon: 6}}}
     cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 2, metaworld: 1}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
     gap: {episodes: {raw: 4, mix25: 4, mix50: 4, probe: 4}}
-    # Set by the undertraining table (README "The undertraining control"): Push-T's predictor is
-    # best at 6 epochs (10 and 20 are no better), MetaWorld's 6 and 10 are beaten by 20 and 40 is
-    # no better than 20. The sweep goes past each env's budget. PointMaze and Wall are not swept.
+    # Checked by the undertraining table (docs/methods/undertraining.md): Push-T's predictor is
+    # best at 6 epochs (10 and 20 are no better); MetaWorld's 12 epochs at its learning rate
+    # (local_models.predictor_lr, chosen on development data) beat 6, and 20 and 40 are no
+    # better. The sweep goes past each env's budget. PointMaze and Wall are not swept.
     training:
       encoder_steps: 400
       predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 12}
