@@ -76,34 +76,35 @@ def test_missing_and_mistyped_top_level_keys_are_named(config: dict) -> None:
     assert "key 'locks': expected type string, got 7" in errors
 
 
+def _once_or_per_env(
+    config: dict, parent: dict, name: str, key: str, once: float, metaworld: float, bad: str
+) -> None:
+    """`parent[name]` validates given once and per env, and a per-env mapping missing an env
+    or holding a bad value is an error naming the key (`bad`: the expected-vs-actual text)."""
+    parent[name] = once
+    validate(config, SCHEMA)
+    assert per_env(parent[name], "metaworld") == once
+    parent[name] = {"pointmaze": once, "wall": once, "pusht": once, "metaworld": metaworld}
+    validate(config, SCHEMA)
+    assert per_env(parent[name], "metaworld") == metaworld
+    del parent[name]["wall"]
+    parent[name]["pusht"] = 0
+    message = _errors(config)
+    assert f"key '{key}': missing required key(s) ['wall']" in message
+    assert f"key '{key}.pusht': {bad}" in message
+    parent[name] = once
+
+
 def test_training_budgets_are_set_once_or_per_env(config: dict) -> None:
     training = config["scales"]["default"]["training"]
-    training["predictor_epochs"] = 6
-    validate(config, SCHEMA)
-    assert per_env(training["predictor_epochs"], "metaworld") == 6
-    training["predictor_epochs"] = {"pointmaze": 6, "wall": 6, "pusht": 6, "metaworld": 20}
-    validate(config, SCHEMA)
-    assert per_env(training["predictor_epochs"], "metaworld") == 20
-    del training["predictor_epochs"]["wall"]
-    training["predictor_epochs"]["pusht"] = 0
-    message = _errors(config)
-    key = "key 'scales.default.training.predictor_epochs"
-    assert f"{key}': missing required key(s) ['wall']" in message
-    assert f"{key}.pusht': expected a number >= 1, got 0" in message
-    training["predictor_epochs"] = 6
-    lm = config["local_models"]
-    lm["predictor_lr"] = 0.001
-    validate(config, SCHEMA)
-    lm["predictor_lr"] = {"pointmaze": 0.001, "wall": 0.001, "pusht": 0.001, "metaworld": 0.003}
-    validate(config, SCHEMA)
-    assert per_env(lm["predictor_lr"], "metaworld") == 0.003
-    del lm["predictor_lr"]["wall"]
-    lm["predictor_lr"]["pusht"] = 0
-    message = _errors(config)
-    key = "key 'local_models.predictor_lr"
-    assert f"{key}': missing required key(s) ['wall']" in message
-    assert f"{key}.pusht': expected a number > 0, got 0" in message
-    lm["predictor_lr"] = 0.001
+    _once_or_per_env(
+        config, training, "predictor_epochs", "scales.default.training.predictor_epochs",
+        6, 20, "expected a number >= 1, got 0",
+    )  # fmt: skip
+    _once_or_per_env(
+        config, config["local_models"], "predictor_lr", "local_models.predictor_lr",
+        0.001, 0.003, "expected a number > 0, got 0",
+    )  # fmt: skip
     training["undertraining_epochs"] = {"pusht": [1, 20], "metaworld": [1, 40]}
     validate(config, SCHEMA)
     assert per_env(training["undertraining_epochs"], "metaworld") == [1, 40]
