@@ -22,21 +22,27 @@ def encoder_settings(wildcards):
     }
 
 
-def predictor_settings(wildcards):
-    """Architecture and budget of one local predictor; the undertraining sweep sets its epochs."""
+def predictor_recipe(env, epochs=None):
+    """The training recipe and budget every predictor trained here shares, local or on a
+    released backbone: one definition, so the encoder swap cannot drift from the local models.
+    """
     lm = config["local_models"]
-    epochs = getattr(wildcards, "epochs", None)
-    default = per_env(
-        config["scales"][SCALE]["training"]["predictor_epochs"], wildcards.env
-    )
+    budget = per_env(config["scales"][SCALE]["training"]["predictor_epochs"], env)
     return {
-        "encoder_arch": encoder_arch(),
-        "arch": lm["predictor"],
-        "epochs": int(epochs) if epochs else default,
+        "epochs": int(epochs) if epochs else budget,
         "batch": lm["predictor_batch"],
-        "lr": per_env(lm["predictor_lr"], wildcards.env),
+        "lr": per_env(lm["predictor_lr"], env),
         "hist": lm["hist"],
         "rollout_steps": lm["rollout_steps"],
+    }
+
+
+def predictor_settings(wildcards):
+    """Architecture and budget of one local predictor; the undertraining sweep sets its epochs."""
+    return {
+        "encoder_arch": encoder_arch(),
+        "arch": config["local_models"]["predictor"],
+        **predictor_recipe(wildcards.env, getattr(wildcards, "epochs", None)),
         "seed": config["seed"],
         "device": config["device"],
     }
@@ -58,17 +64,10 @@ def local_model(name):
 def swap_settings(wildcards):
     """The official encoder swap's predictor on one released backbone: its architecture and
     the local predictors' training recipe and budget (the same for every backbone)."""
-    lm, swap = config["local_models"], config["official"]["swap"]
     return {
         "arch": swap_arch(config, wildcards.backbone, wildcards.env),
-        "epochs": per_env(
-            config["scales"][SCALE]["training"]["predictor_epochs"], wildcards.env
-        ),
-        "batch": lm["predictor_batch"],
-        "lr": per_env(lm["predictor_lr"], wildcards.env),
-        "hist": lm["hist"],
-        "rollout_steps": lm["rollout_steps"],
-        "encode_batch": swap["encode_batch"],
+        **predictor_recipe(wildcards.env),
+        "encode_batch": config["official"]["swap"]["encode_batch"],
         "seed": config["seed"],
         "device": config["device"],
     }
