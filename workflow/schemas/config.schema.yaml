@@ -320,22 +320,10 @@ properties:
                 additionalProperties: false
                 required: [pointmaze, wall, pusht, metaworld]
                 properties:
-                  pointmaze:
-                    description: PointMaze's predictor epochs
-                    type: integer
-                    minimum: 1
-                  wall:
-                    description: Wall's predictor epochs
-                    type: integer
-                    minimum: 1
-                  pusht:
-                    description: Push-T's predictor epochs
-                    type: integer
-                    minimum: 1
-                  metaworld:
-                    description: MetaWorld's predictor epochs
-                    type: integer
-                    minimum: 1
+                  pointmaze: {$ref: '#/$defs/epochs'}
+                  wall: {$ref: '#/$defs/epochs'}
+                  pusht: {$ref: '#/$defs/epochs'}
+                  metaworld: {$ref: '#/$defs/epochs'}
           datasets:
             description: the offline datasets of the local models, per env
             type: object
@@ -520,22 +508,10 @@ properties:
         additionalProperties: false
         required: [pointmaze, wall, pusht, metaworld]
         properties:
-          pointmaze:
-            description: PointMaze's predictor learning rate
-            type: number
-            exclusiveMinimum: 0
-          wall:
-            description: Wall's predictor learning rate
-            type: number
-            exclusiveMinimum: 0
-          pusht:
-            description: Push-T's predictor learning rate
-            type: number
-            exclusiveMinimum: 0
-          metaworld:
-            description: MetaWorld's predictor learning rate
-            type: number
-            exclusiveMinimum: 0
+          pointmaze: {$ref: '#/$defs/learning_rate'}
+          wall: {$ref: '#/$defs/learning_rate'}
+          pusht: {$ref: '#/$defs/learning_rate'}
+          metaworld: {$ref: '#/$defs/learning_rate'}
       predictor_batch:
         description: predictor batch (windows)
         type: integer
@@ -1072,6 +1048,14 @@ properties:
                     type: integer
                     minimum: 16
 $defs:
+  epochs:
+    description: this env's predictor epochs
+    type: integer
+    minimum: 1
+  learning_rate:
+    description: this env's predictor learning rate
+    type: number
+    exclusiveMinimum: 0
   epoch_list:
     description: predictor epoch counts
     type: array
