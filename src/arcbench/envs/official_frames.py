@@ -174,10 +174,10 @@ def pusht_landmarks(env: Env) -> list[Landmark]:
     dx = moved[1, 0] - moved[0, 0]
     out.append(_landmark("pusht", "one +x step: dy", 0.0, moved[1, 1] - moved[0, 1], 1e-6))
     # the agent covers dx px in the step's 0.1 s; a px/s velocity is of order dx / 0.1
-    # (a px-per-step or normalised velocity would be 10x or 500x smaller)
-    out.append(
-        _landmark("pusht", "velocity (px/s) / (dx / 0.1 s)", 1.0, moved[1, 2] / (dx / 0.1), 0.75)
-    )
+    # (a px-per-step or normalised velocity would be 10x or 500x smaller); no x motion at all
+    # (a swapped axis) leaves nothing to scale by, and the check fails
+    ratio = moved[1, 2] / (dx / 0.1) if dx else np.inf
+    out.append(_landmark("pusht", "velocity (px/s) / (dx / 0.1 s)", 1.0, ratio, 0.75))
     return out
 
 
