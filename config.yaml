@@ -267,7 +267,7 @@ scales:
     closed_loop: {seeds: [100, 101], episodes: {pointmaze: 1, pusht: 1, wall: 1, metaworld: 1}, sweep_ks: [1, 6], confirm_ks: [1, 6], planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}, diagnosis: {episodes: 1, planner: {iterations: 3, samples: 12, elites: 3, horizon: 6}}}
     cadence: {seeds: [200, 201], episodes: {pusht: 1, metaworld: 1}, planner: {iterations: 2, samples: 8, elites: 2, horizon: 6}}
     gap: {episodes: {raw: 1, mix25: 1, mix50: 1, probe: 1}} # per closed-loop seed
-    training: {encoder_steps: 5, predictor_epochs: 1, undertraining_epochs: [2]} # plumbing, not learning: each step ~0.85 s
+    training: {encoder_steps: 5, predictor_epochs: 1, undertraining_epochs: [2], heldout_trajectories: 4} # plumbing, not learning: each step ~0.85 s
     pools:
       pointmaze: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
       wall: {train: {seeds: [1], anchors: 6}, val: {seeds: [2], anchors: 6}, test: {seeds: [0], anchors: 6}}
@@ -302,6 +302,7 @@ scales:
       encoder_steps: 400
       predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 10}
       undertraining_epochs: {pusht: [1, 2, 10, 20], metaworld: [1, 2, 6, 20, 40]}
+      heldout_trajectories: 60 # development trajectories of each budget's held-out loss
     pools:
       pointmaze: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
       wall: {train: {seeds: [1], anchors: 512}, val: {seeds: [2], anchors: 128}, test: {seeds: [0], anchors: 128}}
@@ -337,6 +338,7 @@ scales:
       encoder_steps: 400
       predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 10}
       undertraining_epochs: {pusht: [1, 2, 10, 20], metaworld: [1, 2, 6, 20, 40]}
+      heldout_trajectories: 60 # development trajectories of each budget's held-out loss
     pools:
       pointmaze: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}
       wall: {train: {seeds: [1], anchors: 1024}, val: {seeds: [2], anchors: 256}, test: {seeds: [0], anchors: 256}}

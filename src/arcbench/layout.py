@@ -32,6 +32,11 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "encoder": ("model", "results/models/{env}/{variant}/encoder.pth"),
     "predictor": ("model", "results/models/{env}/{variant}/predictor.pth"),
     "predictor_epochs": ("model", "results/models/{env}/{variant}/predictor_ep{epochs}.pth"),
+    # the local predictors' development data (a random stream of its own, never scored) and
+    # each undertraining budget's held-out loss on it (arcbench.models.heldout)
+    "dev_dataset": ("dataset", "results/datasets/{env}/development/data.npz"),
+    "dev_dataset_stats": ("dataset", "results/datasets/{env}/development/stats.json"),
+    "heldout_losses": ("model", "results/models/{env}/{variant}/heldout_losses.parquet"),
     # the end-to-end JEPA (arcbench.models.lewm): its own dataset, its two checkpoint files and
     # its training report; its development episodes (model selection, never a reported table)
     "lewm_dataset": ("dataset", "results/datasets/{env}/lewm/data.npz"),

@@ -34,6 +34,11 @@ def _data(counts: Counts, env: str) -> float:
     return float(data["trajectories"] * data["length"])
 
 
+def _heldout(counts: Counts, env: str) -> float:
+    """Frames of one env's development dataset (its trajectories at the training length)."""
+    return float(counts["training"]["heldout_trajectories"] * counts["datasets"][env]["length"])
+
+
 def _masking_seed(counts: Counts, env: str, seed: str) -> float:
     """One seed's job of the masking study: the sweep's ks on the first seed, else the
     confirmation's."""
@@ -80,6 +85,11 @@ UNITS: dict[str, Units] = {
     "train_encoder": lambda c, w: float(c["training"]["encoder_steps"]),
     "train_predictor": lambda c, w: _epochs(c, w["env"]) * _data(c, w["env"]),
     "train_predictor_epochs": lambda c, w: float(w["epochs"]) * _data(c, w["env"]),
+    "dev_dataset": lambda c, w: _heldout(c, w["env"]),
+    # every undertraining budget's predictor (the main one and the swept ones) on it
+    "heldout_losses": lambda c, w: (
+        (1 + len(swept_epochs(c["training"], w["env"]))) * _heldout(c, w["env"])
+    ),
     "train_swap_predictor": lambda c, w: _epochs(c, w["env"]) * _data(c, w["env"]),
     "mirage_probe": lambda c, w: float(
         c["closed_loop"]["episodes"][w["env"]] * len(c["closed_loop"]["seeds"])

@@ -11,6 +11,7 @@ import pytest
 from conftest import Workflow
 
 from arcbench import layout
+from arcbench.formats import tables
 from arcbench.infra.config import load_yaml
 from arcbench.models.backbones import swap_backbones
 from arcbench.probe.table import REPAIR, repair_rows
@@ -98,9 +99,11 @@ def test_undertraining_rows_are_sorted_by_env_and_epochs(smoke: Workflow, monkey
     training = load_yaml(smoke.repo / "config.yaml")["scales"]["smoke"]["training"]
     sweep = [(training["predictor_epochs"], "local")]
     sweep += [(e, f"local_ep{e}") for e in training["undertraining_epochs"]]
+    envs = ("metaworld", "pusht")
+    heldout = {env: layout.path("heldout_losses", env=env, variant="dinov2") for env in envs}
     entries = [
-        {**e, "epochs": epochs}
-        for env in ("metaworld", "pusht")
+        {**e, "epochs": epochs, "heldout": heldout[env]}
+        for env in envs
         for epochs, model in reversed(sweep)
         for e in _entries((env,), (model,))
     ]
@@ -109,10 +112,15 @@ def test_undertraining_rows_are_sorted_by_env_and_epochs(smoke: Workflow, monkey
     keys = [(r["env"], r["predictor_epochs"]) for r in table]
     assert keys == sorted(keys)
     assert [r["shipped"] for r in table] == [e == training["predictor_epochs"] for _, e in keys]
-    for env in ("metaworld", "pusht"):
+    for env in envs:
         largest = [r for r in table if r["env"] == env][-1]  # compared with itself
         assert largest["regret_minus_largest"] == largest["wrong_minus_largest"] == 0.0
+        assert largest["heldout_minus_largest"] == 0.0
         assert largest["better_budgets"] == "" and not largest["undertrained"]
+        losses = tables.read("heldout_losses", heldout[env]).to_pandas()
+        means = losses.groupby("predictor_epochs")["loss"].mean()
+        for row in (r for r in table if r["env"] == env):  # each budget's own trajectories
+            assert row["heldout_loss"] == pytest.approx(means[row["predictor_epochs"]], rel=1e-12)
 
 
 def test_only_a_significantly_better_larger_budget_makes_one_undertrained() -> None:

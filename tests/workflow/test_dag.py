@@ -141,6 +141,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "train_encoder": encoders,
         "train_predictor": encoders,
         "train_predictor_epochs": 2 * len(training["undertraining_epochs"]),
+        "heldout_losses": 2,  # the undertraining budgets' held-out losses, Push-T and MetaWorld
     }
     probe_envs = len(config["probe"]["envs"])
     topology = 4  # U-Maze, FourRooms, each under both anchor protocols: one diagnostic job each
@@ -336,6 +337,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         },
         "src/arcbench/formats/arrays.py": {  # the datasets', probe features' and episodes' npz
             "dataset": 4,
+            "dev_dataset": 2,
             "data_stats_comparison": 1,
             "lewm_dataset": 4,
             **models,
@@ -350,6 +352,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         },
         "src/arcbench/runtime.py": {  # not the download: runtime reaches it only via the job
             "dataset": 4,
+            "dev_dataset": 2,
             "data_stats_comparison": 1,
             "lewm_dataset": 4,
             "train_lewm": lewm_scores,

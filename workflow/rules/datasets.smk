@@ -25,3 +25,20 @@ rule dataset:
         env_settings=env_settings,
     script:
         "../scripts/dataset.py"
+
+
+use rule dataset as dev_dataset with:
+    output:
+        data=P.dev_dataset,
+        stats=P.dev_dataset_stats,
+    log:
+        "logs/dev_dataset/{env}.log",
+    benchmark:
+        "benchmarks/dev_dataset/{env}.tsv"
+    priority: 0
+    params:
+        threads=config["threads"]["datasets"],  # the numerics' thread count, whatever --cores
+        code=env_fingerprint("dataset.py"),
+        spec=dev_dataset_spec,
+        seed=config["seed"],
+        env_settings=env_settings,

@@ -64,6 +64,29 @@ use rule train_predictor as train_predictor_epochs with:
         "benchmarks/train_predictor_epochs/{env}/{variant}/ep{epochs}.tsv"
 
 
+rule heldout_losses:
+    input:
+        unpack(heldout_inputs),
+    output:
+        P.heldout_losses,
+    log:
+        "logs/heldout_losses/{env}/{variant}.log",
+    benchmark:
+        "benchmarks/heldout_losses/{env}/{variant}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["score"]
+    resources:
+        gpu=GPUS,
+    params:
+        threads=config["threads"]["score"],  # the numerics' thread count, whatever --cores
+        code=fingerprint("heldout_losses.py"),
+        epochs=heldout_epochs,
+        settings=heldout_settings,
+    script:
+        "../scripts/heldout_losses.py"
+
+
 rule train_swap_predictor:
     input:
         data=P.dataset,

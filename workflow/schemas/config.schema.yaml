@@ -295,8 +295,13 @@ properties:
             description: the local models' training budget
             type: object
             additionalProperties: false
-            required: [encoder_steps, predictor_epochs, undertraining_epochs]
+            required: [encoder_steps, predictor_epochs, undertraining_epochs, heldout_trajectories]
             properties:
+              heldout_trajectories:
+                description: trajectories of the development dataset that each undertraining budget's
+                  held-out loss is measured on (a random stream of its own, never scored)
+                type: integer
+                minimum: 1
               undertraining_epochs:
                 description: predictor epochs of the undertraining control (besides predictor_epochs),
                   one list for every env or one per sweep env

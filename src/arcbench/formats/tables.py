@@ -90,6 +90,7 @@ SORT_KEYS = {
     "mirage_probe": ["seed", "episode"],
     "gap_episodes": ["seed", "episode"],
     "diagnosis": ["objective", "budget", "k", "seed", "episode"],
+    "heldout_losses": ["predictor_epochs", "trajectory"],
 }
 EPISODES = pa.schema(
     [
@@ -147,6 +148,15 @@ DIAGNOSIS = pa.schema(
         ("planner_queries", pa.int64()),
     ]
 )
+HELDOUT_LOSSES = pa.schema(  # per predictor budget and development trajectory: its training loss
+    [
+        ("predictor_epochs", pa.int64()),
+        ("trajectory", pa.int64()),
+        ("loss", pa.float64()),
+    ]
+)
+
+
 SCHEMAS = {
     "anchors": ANCHORS,
     "candidates": CANDIDATES,
@@ -159,6 +169,7 @@ SCHEMAS = {
     "mirage_probe": MIRAGE_PROBE,
     "gap_episodes": GAP_EPISODES,
     "diagnosis": DIAGNOSIS,
+    "heldout_losses": HELDOUT_LOSSES,
 }
 
 

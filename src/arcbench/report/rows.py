@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from arcbench.audit import cost_sensitivity, metrics, stats
@@ -156,13 +157,25 @@ def _against_largest(paired: dict[str, tuple[float, float, float]]) -> dict[str,
     return cells
 
 
+def _heldout_losses(path: str) -> dict[int, np.ndarray]:
+    """Predictor epochs -> its loss on each development trajectory, in trajectory order."""
+    frame = tables.read("heldout_losses", path).to_pandas()
+    return {
+        int(epochs): group.sort_values("trajectory")["loss"].to_numpy()
+        for epochs, group in frame.groupby("predictor_epochs")
+    }
+
+
 def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
     """The undertraining control: per env x predictor epochs, metrics over useful anchors, the
     paired difference to the same env's largest budget, and `better_budgets`: the larger
     budgets that beat this one (`_improves`). A budget is `undertrained` when any does, so
     "the numbers stopped moving" is computed, not read off two means: a larger budget that is
     worse (overfitting) or indistinguishable does not count against it. `shipped` marks the
-    budget the audits use (model `local`)."""
+    budget the audits use (model `local`). Beside them, each budget's held-out loss on the
+    env's development data (`heldout_loss`, the evidence the schedule was chosen on) and its
+    paired difference to the largest budget's, trajectory by trajectory; it does not enter
+    `undertrained`, which is decided on the candidates."""
     per: dict[str, list[tuple[Entry, Any, pd.DataFrame]]] = {}
     for entry in sorted(entries, key=lambda e: (e["env"], e["epochs"])):
         scores = tables.read("scores", entry["scores"])
@@ -170,6 +183,8 @@ def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
         per.setdefault(entry["env"], []).append((entry, scores, anchors))
     rows = []
     for budgets in per.values():
+        heldout = _heldout_losses(budgets[0][0]["heldout"])
+        largest_loss = heldout[budgets[-1][0]["epochs"]]
         for i, (entry, scores, anchors) in enumerate(budgets):
             larger = budgets[i + 1 :]  # each pair's bootstrap once; the last is the largest
             paired = [_paired(anchors, a, settings) for _, _, a in larger]
@@ -177,6 +192,11 @@ def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
             better = [
                 e["epochs"] for (e, _, _), p in zip(larger, paired, strict=True) if _improves(p)
             ]
+            loss = heldout[entry["epochs"]]
+            diffs = loss - largest_loss
+            lo, hi = stats.paired_bootstrap_ci(
+                diffs, settings["level"], settings["resamples"], settings["seed"]
+            )
             rows.append(
                 {
                     "env": entry["env"],
@@ -185,6 +205,10 @@ def undertraining(entries: list[Entry], settings: dict[str, Any]) -> Rows:
                     "model_source": scores.schema.metadata[b"model_source"].decode(),
                     **metrics.useful_means(anchors, UNDERTRAINING_MEANS),
                     **_against_largest(largest),
+                    "heldout_loss": float(loss.mean()),
+                    "heldout_minus_largest": float(diffs.mean()),
+                    "heldout_ci_low": lo,
+                    "heldout_ci_high": hi,
                     "better_budgets": " ".join(map(str, better)),
                     "undertrained": bool(better),
                 }

@@ -128,7 +128,9 @@ NOTES: dict[str, Callable[[Config], str]] = {
     "vjepa_masking": _cadence,
     "figure_vjepa_replan_k": _cadence,
     "undertraining": lambda c: (
-        f"{_pools(c, ['pusht', 'metaworld'])}; predictors trained in this DAG"
+        f"{_pools(c, ['pusht', 'metaworld'])}; predictors trained in this DAG; held-out loss "
+        f"on {c['scales'][c['scale']]['training']['heldout_trajectories']} development "
+        "trajectories per env"
     ),
     "cost_definition_sensitivity": _scored,
     "data_stats_comparison": lambda c: "the offline datasets of this scale",

@@ -48,6 +48,39 @@ def predictor_settings(wildcards):
     }
 
 
+def heldout_inputs(wildcards):
+    """The development dataset, the encoder and each undertraining budget's predictor of one
+    env and variant (the main predictor at the env's own budget), in `heldout_epochs` order.
+    """
+    where = {"env": wildcards.env, "variant": wildcards.variant}
+    return {
+        "data": path("dev_dataset", env=wildcards.env),
+        "encoder": path("encoder", **where),
+        "predictors": [
+            (
+                path("predictor", **where)
+                if model == "local"
+                else path("predictor_epochs", **where, epochs=epochs)
+            )
+            for epochs, model in undertraining_sweep(wildcards.env)
+        ],
+    }
+
+
+def heldout_epochs(wildcards):
+    return [epochs for epochs, _ in undertraining_sweep(wildcards.env)]
+
+
+def heldout_settings(wildcards):
+    """The training loss's window (as the predictors were trained) and the device."""
+    lm = config["local_models"]
+    return {
+        "hist": lm["hist"],
+        "rollout_steps": lm["rollout_steps"],
+        "device": config["device"],
+    }
+
+
 def local_model(name):
     """Model name -> (encoder variant, predictor template): `local` is the main local model,
     `local_<variant>` an encoder-swap variant, `local_ep<N>` the undertraining sweep's

@@ -37,9 +37,15 @@ def undertraining_sweep(env):
 
 
 def undertraining_entries(wildcards):
-    """The main predictor and every sweep predictor of Push-T and MetaWorld, on the test split."""
+    """The main predictor and every sweep predictor of Push-T and MetaWorld, on the test split,
+    with the env's held-out losses on its development data."""
+    variant = config["local_models"]["variant"]
     return [
-        {**entry, "epochs": epochs}
+        {
+            **entry,
+            "epochs": epochs,
+            "heldout": path("heldout_losses", env=env, variant=variant),
+        }
         for env in VARIANT_ENVS
         for epochs, model in undertraining_sweep(env)
         for entry in pool_entries([env], [model])
@@ -48,7 +54,8 @@ def undertraining_entries(wildcards):
 
 def undertraining_inputs(wildcards):
     entries = undertraining_entries(wildcards)
-    return entry_files(entries, ("scores", "costs")) + leakage_files(entries)
+    files = entry_files(entries, ("scores", "costs", "heldout"))
+    return files + leakage_files(entries)
 
 
 def official_audits_entries(wildcards):
