@@ -79,9 +79,9 @@ local_models:
   predictor: {pred_dim: 64, proprio_emb_dim: 16, depth: 2, num_heads: 4, mlp_ratio: 4.0}
   encoder_lr: 0.0015
   encoder_batch: 64
-  # once, or per env: MetaWorld's 10 epochs at 0.004 reach a lower held-out loss on development
-  # data than its former 20 at 0.001, in half the steps (docs/methods/undertraining.md)
-  predictor_lr: {pointmaze: 0.001, wall: 0.001, pusht: 0.001, metaworld: 0.004}
+  # once, or per env: MetaWorld's 12 epochs at 0.003 reach a lower held-out loss on development
+  # data than its former 20 at 0.001, in 60% of the steps (docs/methods/undertraining.md)
+  predictor_lr: {pointmaze: 0.001, wall: 0.001, pusht: 0.001, metaworld: 0.003}
   predictor_batch: 32
   hist: 3 # frames of context in predictor training (num_hist)
   rollout_steps: 2 # JEPA-WM's multi-step rollout loss
@@ -295,12 +295,12 @@ scales:
     cadence: {seeds: [200, 201, 202, 203, 204], episodes: {pusht: 2, metaworld: 1}, planner: {iterations: 10, samples: 128, elites: 16, horizon: 6}}
     gap: {episodes: {raw: 4, mix25: 4, mix50: 4, probe: 4}}
     # Checked by the undertraining table (docs/methods/undertraining.md): Push-T's predictor is
-    # best at 6 epochs (10 and 20 are no better); MetaWorld's 10 epochs at its learning rate
+    # best at 6 epochs (10 and 20 are no better); MetaWorld's 12 epochs at its learning rate
     # (local_models.predictor_lr, chosen on development data) beat 6, and 20 and 40 are no
     # better. The sweep goes past each env's budget. PointMaze and Wall are not swept.
     training:
       encoder_steps: 400
-      predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 10}
+      predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 12}
       undertraining_epochs: {pusht: [1, 2, 10, 20], metaworld: [1, 2, 6, 20, 40]}
       heldout_trajectories: 60 # development trajectories of each budget's held-out loss
     pools:
@@ -336,7 +336,7 @@ scales:
     # undertraining table shows the numbers stopped moving (a larger budget no better).
     training:
       encoder_steps: 400
-      predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 10}
+      predictor_epochs: {pointmaze: 6, wall: 6, pusht: 6, metaworld: 12}
       undertraining_epochs: {pusht: [1, 2, 10, 20], metaworld: [1, 2, 6, 20, 40]}
       heldout_trajectories: 60 # development trajectories of each budget's held-out loss
     pools:
