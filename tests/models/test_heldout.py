@@ -53,8 +53,11 @@ def _one_window_at_a_time(model: WorldModel, data: dict, hist: int, rollout: int
 
 def test_heldout_loss_is_the_mean_training_loss_of_each_trajectorys_windows(tmp_path) -> None:
     model, data, ticks = _model(tmp_path, 2), _data(frames=8), []
-    losses = heldout_losses(model, data, hist=2, rollout_steps=2, progress=ticks.append)
+    latents = encode_frames(model.encoder, data["images"])
+    losses = heldout_losses(model, latents, data, hist=2, rollout_steps=2, progress=ticks.append)
     assert losses.shape == (2,) and losses.dtype == np.float64 and len(ticks) == 2
     np.testing.assert_allclose(losses, _one_window_at_a_time(model, data, 2, 2), rtol=1e-5)
     flipped = {k: v[::-1] for k, v in data.items()}  # a trajectory's loss is its own
-    np.testing.assert_allclose(heldout_losses(model, flipped, 2, 2), losses[::-1], rtol=1e-6)
+    np.testing.assert_allclose(
+        heldout_losses(model, latents[::-1].copy(), flipped, 2, 2), losses[::-1], rtol=1e-6
+    )

@@ -11,6 +11,7 @@ from tqdm import tqdm
 from arcbench.formats import tables
 from arcbench.infra.job import job
 from arcbench.models.heldout import heldout_losses
+from arcbench.models.train import encode_frames
 from arcbench.models.world_model import load_world_model
 from arcbench.runtime import configure_torch
 
@@ -19,12 +20,14 @@ with job(snakemake) as j:
     configure_torch(j.threads, settings["device"])
     data = dict(np.load(snakemake.input.data))
     budgets = list(zip(snakemake.params.epochs, snakemake.input.predictors, strict=True))
-    epochs, losses = [], []
+    epochs, losses, latents = [], [], None
     with tqdm(total=len(budgets) * len(data["images"]), desc="held-out trajectories") as bar:
         for budget, predictor in budgets:
             model = load_world_model(snakemake.input.encoder, predictor, {}, settings["device"])
+            if latents is None:  # every budget has the same encoder: its frames once
+                latents = encode_frames(model.encoder, data["images"], device=settings["device"])
             per = heldout_losses(
-                model, data, settings["hist"], settings["rollout_steps"], bar.update
+                model, latents, data, settings["hist"], settings["rollout_steps"], bar.update
             )
             epochs.append(np.full(len(per), budget))
             losses.append(per)

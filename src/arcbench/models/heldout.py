@@ -15,12 +15,13 @@ import numpy as np
 import torch
 
 from arcbench.models.local import training_arrays
-from arcbench.models.train import _window_loss, encode_frames
+from arcbench.models.train import _window_loss
 from arcbench.models.world_model import WorldModel
 
 
 def heldout_losses(
     model: WorldModel,
+    latents: np.ndarray,
     data: dict[str, np.ndarray],
     hist: int,
     rollout_steps: int,
@@ -28,9 +29,10 @@ def heldout_losses(
 ) -> np.ndarray:
     """float64 [T]: per development trajectory, the mean training loss over its windows of
     `hist + rollout_steps` frames, in the units the model was trained in (the normalisation
-    statistics its checkpoint carries). One batch per trajectory: every window has the same
-    shape, so the batch mean is the mean of the windows' losses."""
-    latents = torch.from_numpy(encode_frames(model.encoder, data["images"], device=model.device))
+    statistics its checkpoint carries). `latents`: the dataset's frames through the model's
+    encoder (`encode_frames`), which budgets on one encoder share. One batch per trajectory:
+    every window has the same shape, so the batch mean is the mean of the windows' losses."""
+    latents = torch.from_numpy(latents)
     actions, proprio = training_arrays(data, model.stats)
     span = hist + rollout_steps - 1
     frames = np.arange(latents.shape[1] - span)[:, None] + np.arange(span + 1)[None]
