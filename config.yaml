@@ -240,13 +240,22 @@ topology: {detour_factor: 1.5, horizon: 8}
 # as the official PointMaze, Push-T and Wall configs; success is the official criterion.
 closed_loop:
   envs: [pointmaze, pusht, wall, metaworld]
-  objective: official_l2
+  # The planning objectives: the first is the primary one (Table 6, the gap study, the cadence
+  # audit and the paper comparison use it); every other one runs the closed loop of the
+  # `objective_families` again, so the tables show which channel plans (visual_l2: the latent
+  # alone, without the proprio term).
+  objective: [official_l2, visual_l2]
+  objective_families: [lewm]
   steps: {pointmaze: 30, pusht: 30, wall: 30, metaworld: 100} # env steps, the official episode lengths
   diagnosis_envs: [pointmaze, pusht] # the planning diagnosis (why k=1 sits near the floor): the paper's domains
   # The local model families the closed-loop studies and the diagnosis run under `models: local`:
-  # `local` (the JEPA-WM-layout stand-in) and `lewm` (the end-to-end JEPA). Under `models:
-  # official` the released models run instead.
-  local_families: [local, lewm]
+  # `local` (the JEPA-WM-layout stand-in), `lewm` (the end-to-end JEPA) and `proprio_only` (a
+  # control: lewm's recipe, dataset and budget without the image input, planned with
+  # proprio_l2). Under `models: official` the released models run instead.
+  local_families: [local, lewm, proprio_only]
+  # Floor baselines on the masking study's episodes (no model, no k): the zero action, and random
+  # actions (uniform in the env's action box, else the CEM's initial sampling distribution).
+  floors: [zero_action, random_action]
 # The encoder-swap cadence audit (Table 7, Figure 6): the closed loop with each local backbone
 # of the encoder swap (Push-T, MetaWorld), predictor, objective and CEM budget held fixed; the
 # k1/k6 ratio is "degenerate" where k=6 success is 0 or k=1 success is below `floor`.

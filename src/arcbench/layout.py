@@ -44,6 +44,9 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "lewm_encoder": ("model", "results/models/{env}/lewm/lewm_encoder.pth"),
     "lewm_predictor": ("model", "results/models/{env}/lewm/lewm_predictor.pth"),
     "lewm_training": ("model", "results/models/{env}/lewm/training.json"),
+    # the proprio-only control (arcbench.models.proprio_only): lewm's recipe without images
+    "proprio_predictor": ("model", "results/models/{env}/proprio_only/predictor.pth"),
+    "proprio_training": ("model", "results/models/{env}/proprio_only/training.json"),
     "lewm_dev": ("episodes", "results/closed_loop/development/{env}/{model}/episodes.parquet"),
     # the official encoder swap's predictor on a released frozen backbone
     "swap_predictor": ("model", "results/models/{env}/swap/{backbone}/predictor.pth"),
@@ -78,6 +81,15 @@ TEMPLATES: dict[str, tuple[str, str]] = {
         "results/closed_loop/cadence/{env}/{model}/trajectories.npz",
     ),
     "diagnosis": ("episodes", "results/closed_loop/diagnosis/{env}/{model}/episodes.parquet"),
+    # the floor baselines (no model, no k) on a study's episodes: `masking` or `development`
+    "floor_episodes": (
+        "episodes",
+        "results/closed_loop/floor/{study}/{env}/{baseline}/episodes.parquet",
+    ),
+    "floor_trajectories": (
+        "episodes",
+        "results/closed_loop/floor/{study}/{env}/{baseline}/trajectories.npz",
+    ),
     # the closed-loop gap: the probe's training data (train prefixes executed), each planner's
     "gap_probe": ("probe", "results/closed_loop/gap/{env}/train_prefixes.npz"),
     "gap_episodes": (
@@ -101,6 +113,31 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "report_page": ("report", "results/report/pages/{page}.html"),
     "summary": ("report", "results/summary.md"),
 }
+
+# The closed loop under a further objective of `closed_loop.objective` (the first keeps the
+# paths above): the same artifacts in a folder of the objective's under the model's.
+OBJECTIVE_ARTIFACTS = (
+    "episodes",
+    "trajectories",
+    "mirage_probe",
+    "episodes_seed",
+    "trajectories_seed",
+    "diagnosis",
+    "lewm_dev",
+)
+for _name in OBJECTIVE_ARTIFACTS:
+    _role, _template = TEMPLATES[_name]
+    TEMPLATES[f"{_name}_objective"] = (
+        _role,
+        _template.replace("/{model}/", "/{model}/{objective}/"),
+    )
+
+
+def objective_artifact(artifact: str, primary: bool) -> str:
+    """The template name of a closed-loop artifact under the primary objective (today's path)
+    or under a further one (`<artifact>_objective`, with an `{objective}` wildcard)."""
+    return artifact if primary else f"{artifact}_objective"
+
 
 # A figure is drawn from the table of its name, unless named here (Figure 6 from Table 7).
 FIGURE_TABLES = {"vjepa_replan_k": "vjepa_masking"}

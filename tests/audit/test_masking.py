@@ -10,9 +10,12 @@ from scipy import stats as sstats
 from arcbench.audit.masking import (
     diagnosis_rows,
     enrichment_rows,
+    floor_replan_rows,
+    floor_row,
     masking_row,
     replan_rows,
     rescue_ratio,
+    uncorrected_ratio,
 )
 
 
@@ -69,7 +72,8 @@ def test_enrichment_splits_episodes_by_prior_regret() -> None:
         .drop_duplicates()
         .assign(prior_regret=[0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0])
     )
-    median, quartile = enrichment_rows(episodes, probe, 0.95)
+    median, quartile, *_ = enrichment_rows(episodes, probe, 0.95)
+    assert (median["population"], median["role"]) == ("pooled", "primary")
     assert (median["high_n"], median["low_n"]) == (5, 5)
     # rescued = k1 won and k6 lost: episodes 0-4 (the five highest prior regrets)
     assert (median["high_rescued"], median["low_rescued"]) == (5, 0)
@@ -97,3 +101,59 @@ def test_diagnosis_rows_by_hand() -> None:
     assert oracle["median_final_cost"] == 0.2 and model["min_final_cost"] == 1.0
     lo, hi = sstats.binomtest(2, 3).proportion_ci(0.95, method="wilson")
     assert (oracle["wilson_low"], oracle["wilson_high"]) == pytest.approx((lo, hi))
+
+
+def test_the_enrichment_sensitivity_rows_by_hand() -> None:
+    """The rows fixed in advance beside the primary ones: split by a wrong first-plan top-1
+    (prior regret > 0) over the pooled pairs and over the sweep seed, the sweep seed's median
+    split, and the uncorrected ratio beside the Haldane-Anscombe one on every row."""
+    episodes = _episodes()  # seed 0: episodes 0-4 (rescued: all five), seed 1: 5-9 (none)
+    regret = [0.9, 0.0, 0.7, 0.0, 0.5, 0.4, 0.0, 0.2, 0.0, 0.0]
+    probe = episodes[["seed", "episode"]].drop_duplicates().assign(prior_regret=regret)
+    rows = {(r["split"], r["population"]): r for r in enrichment_rows(episodes, probe, 0.95)}
+    assert set(rows) == {
+        ("median", "pooled"), ("quartile", "pooled"), ("top1_wrong", "pooled"),
+        ("median", "sweep seed"), ("top1_wrong", "sweep seed"),
+    }  # fmt: skip
+    wrong = rows[("top1_wrong", "pooled")]
+    assert wrong["role"] == "sensitivity"
+    # regret > 0: episodes 0, 2, 4 (rescued) and 5, 7 (not); regret 0: 1, 3 (rescued), 6, 8, 9
+    assert (wrong["high_n"], wrong["high_rescued"], wrong["low_n"], wrong["low_rescued"]) == (
+        5, 3, 5, 2,
+    )  # fmt: skip
+    assert wrong["ratio_uncorrected"] == pytest.approx((3 / 5) / (2 / 5))
+    assert wrong["ratio"] == pytest.approx((3.5 / 6) / (2.5 / 6))
+    sweep = rows[("top1_wrong", "sweep seed")]
+    assert (sweep["episodes"], sweep["high_n"], sweep["low_n"]) == (5, 3, 2)
+    # every sweep episode is rescued: both groups at rate 1
+    assert sweep["ratio_uncorrected"] == pytest.approx(1.0)
+    sweep_median = rows[("median", "sweep seed")]  # median 0.5: high = 0.9, 0.7
+    assert (sweep_median["high_n"], sweep_median["low_n"]) == (2, 3)
+
+
+def test_the_uncorrected_ratio_when_a_group_has_no_rescue() -> None:
+    assert uncorrected_ratio(4, 8, 0, 8) == float("inf")  # only the low group has none
+    assert uncorrected_ratio(0, 8, 2, 8) == 0.0
+    assert np.isnan(uncorrected_ratio(0, 8, 0, 8))  # neither: undefined
+    assert np.isnan(uncorrected_ratio(1, 0, 1, 8))  # an empty group
+    ratio, lo, hi = rescue_ratio(4, 8, 0, 8, 0.95)  # the corrected one stays finite
+    assert np.isfinite([ratio, lo, hi]).all() and ratio == pytest.approx((4.5 / 9) / (0.5 / 9))
+
+
+def _floor_episodes() -> pd.DataFrame:
+    return pd.DataFrame(
+        {"seed": [0, 0, 1, 1], "episode": [0, 1, 0, 1], "k": [0] * 4,
+         "success": [True, False, False, False], "final_cost": [0.1, 1.0, 2.0, 3.0],
+         "planner_queries": [0] * 4}
+    )  # fmt: skip
+
+
+def test_a_floor_row_is_the_same_at_every_k() -> None:
+    row = floor_row(_floor_episodes())
+    assert (row["pairs"], row["seeds"], row["k1_success"], row["k6_success"]) == (4, 2, 1, 1)
+    assert row["delta_pp"] == 0.0 and row["mcnemar_p"] == 1.0
+    assert (row["discordant_k1_only"], row["discordant_k6_only"]) == (0, 0)
+    assert np.isnan(row["query_ratio"])  # no planner, no query
+    (line,) = floor_replan_rows(_floor_episodes(), 0.95)
+    assert (line["group"], line["k"], line["episodes"], line["successes"]) == ("floor", 0, 4, 1)
+    assert line["mean_final_cost"] == pytest.approx(1.525)

@@ -34,6 +34,18 @@ rule masking_episodes:
         "../scripts/closed_loop_episodes.py"
 
 
+# The same episodes under a further objective of closed_loop.objective (the first keeps the
+# paths above): study_spec reads the objective off the path.
+use rule masking_episodes as masking_episodes_objective with:
+    output:
+        episodes=P.episodes_seed_objective,
+        trajectories=P.trajectories_seed_objective,
+    log:
+        "logs/masking_episodes/{env}/{model}/{objective}/seed{seed}.log",
+    benchmark:
+        "benchmarks/masking_episodes/{env}/{model}/{objective}/seed{seed}.tsv"
+
+
 # One job per episode seed (above), merged into the study's files that every table reads.
 rule masking_merge:
     input:
@@ -54,6 +66,34 @@ rule masking_merge:
         "../scripts/merge_episodes.py"
 
 
+use rule masking_merge as masking_merge_objective with:
+    output:
+        episodes=P.episodes_objective,
+        trajectories=P.trajectories_objective,
+    log:
+        "logs/masking_merge/{env}/{model}/{objective}.log",
+
+
+# The floor baselines (arcbench.planning.floors) on a study's episodes: no model, no k.
+rule floor_episodes:
+    input:
+        stats=floor_stats,
+    output:
+        episodes=P.floor_episodes,
+        trajectories=P.floor_trajectories,
+    log:
+        "logs/floor_episodes/{study}/{env}/{baseline}.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=env_fingerprint("floor_episodes.py"),
+        study=floor_study,
+        env_settings=env_settings,
+        seed=config["seed"],
+    script:
+        "../scripts/floor_episodes.py"
+
+
 rule masking:
     input:
         masking_inputs,
@@ -65,7 +105,7 @@ rule masking:
         "../envs/arcbench.yaml"
     params:
         code=fingerprint("masking_table.py"),
-        entries=masking_entries,
+        entries=table_entries,
         settings=audit_settings,
     script:
         "../scripts/masking_table.py"
@@ -85,6 +125,24 @@ use rule masking as plugin_masking with:
         settings=audit_settings,
 
 
+# Which channel plans: the runs of each env compared pairwise on the same episodes.
+rule channel_attribution:
+    input:
+        masking_inputs,
+    output:
+        **table_files("channel_attribution"),
+    log:
+        "logs/channel_attribution/all.log",
+    conda:
+        "../envs/arcbench.yaml"
+    params:
+        code=fingerprint("channel_attribution.py"),
+        entries=table_entries,
+        settings=audit_settings,
+    script:
+        "../scripts/channel_attribution.py"
+
+
 rule replan_k:
     input:
         masking_inputs,
@@ -96,7 +154,7 @@ rule replan_k:
         "../envs/arcbench.yaml"
     params:
         code=fingerprint("replan_k_table.py"),
-        entries=masking_entries,
+        entries=table_entries,
         settings=audit_settings,
     script:
         "../scripts/replan_k_table.py"
@@ -126,6 +184,15 @@ rule mirage_probe:
         seed=config["seed"],
     script:
         "../scripts/mirage_probe.py"
+
+
+use rule mirage_probe as mirage_probe_objective with:
+    output:
+        P.mirage_probe_objective,
+    log:
+        "logs/mirage_probe/{env}/{model}/{objective}.log",
+    benchmark:
+        "benchmarks/mirage_probe/{env}/{model}/{objective}.tsv"
 
 
 rule mirage_enrichment:
@@ -187,11 +254,21 @@ rule planning_diagnosis:
         code=env_fingerprint("planning_diagnosis.py"),
         study=study_spec,
         diagnosis=diagnosis_settings,
+        oracle=plans_oracle,
         settings=score_settings,
         env_settings=env_settings,
         seed=config["seed"],
     script:
         "../scripts/planning_diagnosis.py"
+
+
+use rule planning_diagnosis as planning_diagnosis_objective with:
+    output:
+        P.diagnosis_objective,
+    log:
+        "logs/planning_diagnosis/{env}/{model}/{objective}.log",
+    benchmark:
+        "benchmarks/planning_diagnosis/{env}/{model}/{objective}.tsv"
 
 
 rule planning_diagnosis_table:

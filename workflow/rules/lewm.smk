@@ -54,6 +54,33 @@ rule train_lewm:
         "../scripts/train_lewm.py"
 
 
+# The proprio-only control (arcbench.models.proprio_only): lewm's dataset, settings and budget
+# (lewm_settings, unchanged), its frames never read.
+rule train_proprio_only:
+    input:
+        data=P.lewm_dataset,
+        stats=P.lewm_dataset_stats,
+    output:
+        predictor=P.proprio_predictor,
+        report=P.proprio_training,
+    log:
+        "logs/train_proprio_only/{env}.log",
+    benchmark:
+        "benchmarks/train_proprio_only/{env}.tsv"
+    conda:
+        "../envs/arcbench.yaml"
+    threads: config["threads"]["train"]
+    resources:
+        gpu=GPUS,
+    params:
+        threads=config["threads"]["train"],  # the numerics' thread count, whatever --cores
+        code=fingerprint("train_proprio_only.py"),
+        settings=lewm_settings,
+        image_size=config["envs"]["image_size"],
+    script:
+        "../scripts/train_proprio_only.py"
+
+
 rule lewm_development:
     input:
         unpack(model_files),
@@ -74,11 +101,21 @@ rule lewm_development:
         study=development_spec,
         pool_seeds=pool_seeds,
         other_seeds=closed_loop_seeds,
+        oracle=plans_oracle,
         settings=score_settings,
         env_settings=env_settings,
         seed=config["seed"],
     script:
         "../scripts/development_episodes.py"
+
+
+use rule lewm_development as lewm_development_objective with:
+    output:
+        P.lewm_dev_objective,
+    log:
+        "logs/lewm_development/{env}/{model}/{objective}.log",
+    benchmark:
+        "benchmarks/lewm_development/{env}/{model}/{objective}.tsv"
 
 
 rule lewm_development_table:

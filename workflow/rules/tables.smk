@@ -155,6 +155,7 @@ rule paper_comparison:
     params:
         code=fingerprint("paper_comparison.py"),
         tables=comparison_tables(),
+        objective=config["closed_loop"]["objective"][0],
     script:
         "../scripts/paper_comparison.py"
 

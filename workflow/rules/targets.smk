@@ -98,6 +98,7 @@ def all_targets():
         + table_outputs(
             "masking", "replan_k", "mirage_enrichment", "planning_diagnosis"
         )
+        + table_outputs("channel_attribution")
         + table_outputs("closed_loop_gap", "vjepa_masking")
         + (table_outputs("plugin_audits") if PLUGINS else [])
         + (table_outputs("plugin_masking") if planning_plugins() else [])

@@ -762,14 +762,25 @@ properties:
     description: the closed-loop masking study (Table 6, Figure 5); counts per scale in scales.<scale>.closed_loop
     type: object
     additionalProperties: false
-    required: [envs, objective, steps, diagnosis_envs, local_families]
+    required: [envs, objective, steps, diagnosis_envs, local_families, objective_families, floors]
     properties:
       local_families:
         description: 'the local model families the closed-loop studies and the diagnosis run under models:
           local (local: the JEPA-WM-layout stand-in; lewm: the end-to-end JEPA)'
         type: array
-        items: {enum: [local, lewm]}
+        items: {enum: [local, lewm, proprio_only]}
         minItems: 1
+        uniqueItems: true
+      floors:
+        description: floor baselines run on the masking study's episodes (zero action, random actions)
+        type: array
+        items: {enum: [zero_action, random_action]}
+        uniqueItems: true
+      objective_families:
+        description: 'the local families whose closed loop runs under every objective of the list
+          (the others, and the proprio-only control, under the first or their own only)'
+        type: array
+        items: {enum: [local, lewm]}
         uniqueItems: true
       envs:
         description: envs of the masking study
@@ -778,8 +789,13 @@ properties:
         minItems: 1
         uniqueItems: true
       objective:
-        description: the planning objective
-        enum: [official_l2, l1, repr_sim, visual_l2]
+        description: 'the planning objectives of the closed loop: the first is the primary one
+          (today''s paths; the gap study, the cadence audit and the paper comparison use it); each
+          other one runs the objective families'' episodes, probe, diagnosis and development again'
+        type: array
+        items: {enum: [official_l2, l1, repr_sim, visual_l2]}
+        minItems: 1
+        uniqueItems: true
       diagnosis_envs:
         description: envs of the planning diagnosis
         type: array

@@ -22,7 +22,7 @@ with job(snakemake) as j:
     check_disjoint(spec.env, spec.seeds, {**p.pool_seeds, **p.other_seeds})
     model = planning_model(snakemake.input, p.settings)  # the model the closed loop plans with
     env = make_env(spec.env, p.env_settings)
-    planned = development_variants(spec)
+    planned = development_variants(spec, p.oracle)
     with tqdm(total=spec.episodes * len(planned), desc=f"{spec.env} development") as bar:
         name, kept = snakemake.wildcards.model, j.resume()
         table = run_diagnosis(

@@ -8,7 +8,7 @@ delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.
 
 from arcbench.envs.registry import env_factory
 from arcbench.infra.job import job
-from arcbench.models.world_model import load_world_model
+from arcbench.models.plugins import planning_model
 from arcbench.planning.mirage import first_plan_probe
 from arcbench.planning.study import StudySpec
 from arcbench.runtime import configure_torch
@@ -16,12 +16,7 @@ from arcbench.runtime import configure_torch
 with job(snakemake) as j:
     p = snakemake.params
     configure_torch(j.threads, p.settings["device"])
-    model = load_world_model(
-        snakemake.input.encoder,
-        snakemake.input.predictor,
-        p.settings["official"],
-        p.settings["device"],
-    )
+    model = planning_model(snakemake.input, p.settings)  # the model the closed loop plans with
     spec = StudySpec.from_params(p.study)
     factory = env_factory(spec.env, p.env_settings)
     table = first_plan_probe(

@@ -6,12 +6,15 @@ delegate(snakemake)  # first: a job server runs the job, if one is up (arcbench.
 
 import pandas as pd
 
-from arcbench.audit.comparison import compare, read_paper
+from arcbench.audit.comparison import compare, primary_rows, read_paper
 from arcbench.infra.job import job
 from arcbench.report.writers import to_csv
 
 with job(snakemake) as j:
-    ours = {name: pd.read_csv(path) for name, path in snakemake.params.tables.items()}
+    ours = {  # the closed loop's models under the primary objective (the paper's rows)
+        name: primary_rows(pd.read_csv(path), snakemake.params.objective)
+        for name, path in snakemake.params.tables.items()
+    }
     j.write_bytes(
         snakemake.output[0],
         to_csv(compare(read_paper(snakemake.input.paper), ours).to_dict("records")),

@@ -10,7 +10,7 @@ from tqdm import tqdm
 
 from arcbench.envs.registry import make_env
 from arcbench.infra.job import job
-from arcbench.models.world_model import load_world_model
+from arcbench.models.plugins import planning_model
 from arcbench.planning.cem import CEMConfig
 from arcbench.planning.diagnosis import run_diagnosis, variants
 from arcbench.planning.study import StudySpec
@@ -21,15 +21,10 @@ with job(snakemake) as j:
     configure_torch(j.threads, p.settings["device"])
     spec = StudySpec.from_params(p.study)
     official = CEMConfig(**p.diagnosis["planner"])
-    model = load_world_model(
-        snakemake.input.encoder,
-        snakemake.input.predictor,
-        p.settings["official"],
-        p.settings["device"],
-    )
+    model = planning_model(snakemake.input, p.settings)  # the model the closed loop plans with
     env = make_env(spec.env, p.env_settings)
     n = p.diagnosis["episodes"]
-    planned = variants(spec, official)
+    planned = variants(spec, official, p.oracle)
     with tqdm(total=n * len(planned), desc=f"{spec.env} diagnosis", mininterval=5.0) as bar:
         name, kept = snakemake.wildcards.model, j.resume()
         table = run_diagnosis(model, env, spec, planned, n, p.seed, name, bar.update, kept)

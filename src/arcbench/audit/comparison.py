@@ -39,6 +39,18 @@ def _ours(table: pd.DataFrame, env: str, row: str) -> pd.DataFrame:
     return match
 
 
+def primary_rows(table: pd.DataFrame, objective: str) -> pd.DataFrame:
+    """The rows of a closed-loop table that stand for the paper's: its models (not controls or
+    floors, `kind`) under the primary objective, and the primary rows of a table with
+    sensitivity rows (`role`). Any other table as it is."""
+    keep = pd.Series(True, index=table.index)
+    if "kind" in table.columns:
+        keep &= (table["kind"] == "model") & (table["objective"] == objective)
+    if "role" in table.columns:
+        keep &= table["role"] == "primary"
+    return table[keep]
+
+
 def compare(paper: pd.DataFrame, ours: dict[str, pd.DataFrame]) -> pd.DataFrame:
     """One row per paper cell and model of ours that has the cell (a table with rows of several
     models, such as Table 6 with the stand-in and the end-to-end JEPA, gives each its row, in

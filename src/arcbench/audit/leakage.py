@@ -52,6 +52,7 @@ POLICIES: dict[str, Policy] = {
     "probe_evaluate": Policy(_PROBE | {"registry"}, frozenset({"train", "val"})),
     # the planner in the loop: the model and the simulator (code), never a pool or its costs
     "masking_episodes": Policy(frozenset({"model", "checkpoint"})),
+    "masking_episodes_objective": Policy(frozenset({"model", "checkpoint"})),  # a further objective
     "cadence_episodes": Policy(frozenset({"model", "checkpoint"})),
     # the closed-loop gap: the action-only probe is fitted on train prefixes, executed and
     # checked against the train costs; its planners read that data and the model, never val/test

@@ -57,6 +57,59 @@ def masking_row(
     }
 
 
+def floor_row(frame: pd.DataFrame, fast: int = 1, slow: int = 6) -> dict[str, Any]:
+    """Table 6's columns for a floor baseline's episodes (k = 0: it never replans, so its
+    success is the same at every k): the floor's successes at both k, no difference, no
+    discordant pair, no planner query (query ratio NaN)."""
+    success = frame["success"].to_numpy(bool)
+    n, s = len(success), int(success.sum())
+    if not n:
+        raise ValueError("a floor baseline with no episode")
+    return {
+        "pairs": n,
+        "seeds": int(frame["seed"].nunique()),
+        f"k{fast}_success": s,
+        f"k{slow}_success": s,
+        f"k{fast}_rate": s / n,
+        f"k{slow}_rate": s / n,
+        "delta_pp": 0.0,
+        "ci_low_pp": 0.0,
+        "ci_high_pp": 0.0,
+        f"discordant_k{fast}_only": 0,
+        f"discordant_k{slow}_only": 0,
+        "mcnemar_p": 1.0,
+        "query_ratio": float("nan"),
+    }
+
+
+def success_row(runs: pd.DataFrame, level: float) -> dict[str, Any]:
+    """Episodes, successes, rate, its Wilson interval and the mean final true cost of runs."""
+    n, s = len(runs), int(runs["success"].sum())
+    lo, hi = stats.wilson_interval(s, n, level)
+    return {
+        "episodes": n,
+        "successes": s,
+        "rate": s / n,
+        "wilson_low": lo,
+        "wilson_high": hi,
+        "mean_final_cost": float(np.mean(runs["final_cost"])),
+    }
+
+
+def floor_replan_rows(frame: pd.DataFrame, level: float) -> list[dict[str, Any]]:
+    """Figure 5's table for a floor baseline: one row over every episode (group `floor`,
+    k = 0), the line a planner's success is read against."""
+    return [
+        {
+            "key": "floor",
+            "group": "floor",
+            "k": 0,
+            "seeds": int(frame["seed"].nunique()),
+            **success_row(frame, level),
+        }
+    ]
+
+
 def replan_rows(frame: pd.DataFrame, level: float) -> list[dict[str, Any]]:
     """Figure 5's table: the first seed's sweep (success per k) and the pooled confirmation at
     the smallest and largest k, each with its Wilson interval."""
@@ -68,20 +121,13 @@ def replan_rows(frame: pd.DataFrame, level: float) -> list[dict[str, Any]]:
     groups.append(("confirmation", confirm))
     for group, part in groups:
         for k, runs in part.groupby("k", sort=True):
-            n, s = len(runs), int(runs["success"].sum())
-            lo, hi = stats.wilson_interval(s, n, level)
             rows.append(
                 {
                     "key": f"{group} k={int(k)}",  # the paper comparison's row key
                     "group": group,
                     "k": int(k),
                     "seeds": int(runs["seed"].nunique()),
-                    "episodes": n,
-                    "successes": s,
-                    "rate": s / n,
-                    "wilson_low": lo,
-                    "wilson_high": hi,
-                    "mean_final_cost": float(np.mean(runs["final_cost"])),
+                    **success_row(runs, level),
                 }
             )
     return rows
@@ -126,43 +172,76 @@ def rescue_ratio(
     return float(ratio), float(ratio * np.exp(-z * se)), float(ratio * np.exp(z * se))
 
 
+def uncorrected_ratio(hi_rescued: int, hi_n: int, lo_rescued: int, lo_n: int) -> float:
+    """The plain rescue-rate ratio high/low, beside the Haldane-Anscombe one: inf where only
+    the low group has no rescue, NaN where neither group has one (or a group is empty)."""
+    if not hi_n or not lo_n:
+        return float("nan")
+    hi_rate, lo_rate = hi_rescued / hi_n, lo_rescued / lo_n
+    if lo_rate == 0:
+        return float("inf") if hi_rate > 0 else float("nan")
+    return hi_rate / lo_rate
+
+
+def _split_row(
+    name: str, population: str, role: str, both: pd.DataFrame, high: Any, low: Any, level: float
+) -> dict[str, Any]:
+    """One enrichment row: rescue among the `high` vs the `low` episodes of `both`."""
+    hi, lo = both[high], both[low]
+    hi_rescued, lo_rescued = int(hi["rescued"].sum()), int(lo["rescued"].sum())
+    ratio, r_lo, r_hi = rescue_ratio(hi_rescued, len(hi), lo_rescued, len(lo), level)
+    rescued, regret = both["rescued"], both["prior_regret"]
+    return {
+        "split": name,
+        "population": population,
+        "role": role,
+        "episodes": len(both),
+        "high_n": len(hi),
+        "high_rescued": hi_rescued,
+        "high_rate": float(hi["rescued"].mean()) if len(hi) else float("nan"),
+        "low_n": len(lo),
+        "low_rescued": lo_rescued,
+        "low_rate": float(lo["rescued"].mean()) if len(lo) else float("nan"),
+        "ratio": ratio,
+        "ratio_ci_low": r_lo,
+        "ratio_ci_high": r_hi,
+        "ratio_uncorrected": uncorrected_ratio(hi_rescued, len(hi), lo_rescued, len(lo)),
+        "regret_rescued": float(regret[rescued].mean()) if rescued.any() else float("nan"),
+        "regret_not_rescued": float(regret[~rescued].mean()) if (~rescued).any() else float("nan"),
+    }
+
+
 def enrichment_rows(
     episodes: pd.DataFrame, probe: pd.DataFrame, level: float, fast: int = 1, slow: int = 6
 ) -> list[dict[str, Any]]:
     """Rescue (success at k=fast, failure at k=slow) among high- vs low-Mirage episodes, by the
-    first-plan prior regret: a median split (high: above the median) and, as a sensitivity row,
-    the top vs the bottom quartile."""
+    first-plan prior regret. Primary, over the pooled pairs: a median split (high: above the
+    median) and the top vs the bottom quartile. Sensitivity rows, fixed in advance because the
+    paper states neither its population nor its split: the split by whether the first plan's
+    top-1 is wrong (prior regret > 0), over the pooled pairs and over the sweep seed alone,
+    and the sweep seed's median split. Every row has the uncorrected ratio beside the
+    Haldane-Anscombe one."""
     both = pairs(episodes, fast, slow).merge(probe[["seed", "episode", "prior_regret"]])
     both["rescued"] = both["success_fast"] & ~both["success_slow"]
+    sweep = both[both["seed"] == both["seed"].min()]
+
+    def median(part: pd.DataFrame) -> tuple[Any, Any]:
+        regret = part["prior_regret"]
+        return regret > regret.median(), regret <= regret.median()
+
+    def wrong(part: pd.DataFrame) -> tuple[Any, Any]:
+        return part["prior_regret"] > 0, part["prior_regret"] <= 0
+
     regret = both["prior_regret"]
-    splits = {
-        "median": (regret > regret.median(), regret <= regret.median()),
-        "quartile": (regret >= regret.quantile(0.75), regret <= regret.quantile(0.25)),
-    }
-    rows = []
-    for name, (high, low) in splits.items():
-        hi, lo = both[high], both[low]
-        ratio, r_lo, r_hi = rescue_ratio(
-            int(hi["rescued"].sum()), len(hi), int(lo["rescued"].sum()), len(lo), level
-        )
-        rescued = both["rescued"]
-        rows.append(
-            {
-                "split": name,
-                "episodes": len(both),
-                "high_n": len(hi),
-                "high_rescued": int(hi["rescued"].sum()),
-                "high_rate": float(hi["rescued"].mean()) if len(hi) else float("nan"),
-                "low_n": len(lo),
-                "low_rescued": int(lo["rescued"].sum()),
-                "low_rate": float(lo["rescued"].mean()) if len(lo) else float("nan"),
-                "ratio": ratio,
-                "ratio_ci_low": r_lo,
-                "ratio_ci_high": r_hi,
-                "regret_rescued": float(regret[rescued].mean()) if rescued.any() else float("nan"),
-                "regret_not_rescued": float(regret[~rescued].mean())
-                if (~rescued).any()
-                else float("nan"),
-            }
-        )
-    return rows
+    quartile = (regret >= regret.quantile(0.75), regret <= regret.quantile(0.25))
+    splits = [
+        ("median", "pooled", "primary", both, median(both)),
+        ("quartile", "pooled", "primary", both, quartile),
+        ("top1_wrong", "pooled", "sensitivity", both, wrong(both)),
+        ("median", "sweep seed", "sensitivity", sweep, median(sweep)),
+        ("top1_wrong", "sweep seed", "sensitivity", sweep, wrong(sweep)),
+    ]
+    return [
+        _split_row(name, population, role, part, high, low, level)
+        for name, population, role, part, (high, low) in splits
+    ]

@@ -6,7 +6,8 @@ per-patch proprio features, taken at the final predicted step only. It is an MSE
 norm the README's formula suggests. `l1` is the same with absolute errors; `repr_sim` is minus the
 cosine similarity of the flattened tensors (visual, plus alpha times proprio). `visual_l2` is
 `official_l2` at alpha 0: the visual-only objective, so a table can show what the proprio term
-contributes without a second config.
+contributes without a second config. `proprio_l2` is the proprio term alone (the proprio MSE to
+the goal's proprio): the objective of the proprio-only control, which has no latent to compare.
 Lower is preferred for every objective.
 """
 
@@ -69,9 +70,21 @@ def visual_l2(
     return official_l2(pred_v, pred_p, goal_v, goal_p, 0.0)
 
 
+def proprio_l2(
+    pred_v: torch.Tensor,
+    pred_p: torch.Tensor,
+    goal_v: torch.Tensor,
+    goal_p: torch.Tensor,
+    alpha: float,
+) -> torch.Tensor:
+    """The proprio MSE to the goal's proprio, whatever the latents (they may be zero-width)."""
+    return ((goal_p - pred_p) ** 2).mean(dim=(-2, -1))
+
+
 OBJECTIVES: dict[str, Objective] = {
     "official_l2": official_l2,
     "l1": l1,
     "repr_sim": repr_sim,
     "visual_l2": visual_l2,
+    "proprio_l2": proprio_l2,
 }

@@ -138,9 +138,12 @@ def load_plugin(spec: PluginSpec, inputs: dict[str, str]) -> LatentWorldModel | 
 def planning_model(inputs: Any, settings: dict[str, Any]) -> PlanningWorldModel:
     """The model a closed-loop job plans with: the configured plug-in (its declared inputs from
     the job's `inputs`), or the built-in world model of the encoder and predictor files."""
-    if "plugin" not in settings:
+    if "plugin" not in settings:  # (the proprio-only control has no encoder file)
         return load_world_model(
-            inputs.encoder, inputs.predictor, settings["official"], settings["device"]
+            getattr(inputs, "encoder", None),
+            inputs.predictor,
+            settings["official"],
+            settings["device"],
         )
     spec = PluginSpec(**settings["plugin"])
     model = load_plugin(spec, {k: inputs[k] for k in spec.inputs})

@@ -40,6 +40,7 @@ SCORERS = {
         Scorer("l1", "deployable", objective="l1"),
         Scorer("repr_sim", "deployable", objective="repr_sim"),
         Scorer("visual_l2", "deployable", objective="visual_l2"),
+        Scorer("proprio_l2", "deployable", objective="proprio_l2"),  # the proprio-only control's
         # the second-stage scorers of the localizability probe (arcbench.probe.models): deployable,
         # they see actions, context and the frozen model's latents only
         Scorer("probe", "deployable"),

@@ -31,7 +31,7 @@ from arcbench.models.vjepa import VJepaConfig, VJepaEncoder, load_released
 # imported by name, so that their modules are part of the code fingerprint of the jobs of their
 # models only (the workflow adds them, common.smk `MODEL_MODULES`), and an edit to one reruns
 # its own chain, not every score and episode job of the stand-ins.
-FAMILY_LOADERS = {"lewm": "arcbench.models.lewm"}
+FAMILY_LOADERS = {"lewm": "arcbench.models.lewm", "proprio_only": "arcbench.models.proprio_only"}
 
 
 @dataclass
@@ -103,7 +103,7 @@ def load_encoder(path: str | Path, arch: dict[str, Any]) -> DinoVisionTransforme
 
 
 def load_world_model(
-    encoder_path: str | Path,
+    encoder_path: str | Path | None,
     predictor_path: str | Path,
     settings: dict[str, Any],
     device: str = "cpu",
@@ -112,8 +112,9 @@ def load_world_model(
 
     A local checkpoint carries its own `arch` and `stats`; for an official one they come from
     `settings` (config: the released dims and DATA_STATS). A checkpoint whose `arch` names the
-    family of `FAMILY_LOADERS` (`lewm`: the end-to-end JEPA) is built by that module's `load`;
-    every model returned satisfies `arcbench.models.plugins.PlanningWorldModel`.
+    family of `FAMILY_LOADERS` (`lewm`: the end-to-end JEPA; `proprio_only`: its control, which
+    has no encoder file, `encoder_path` None) is built by that module's `load`; every model
+    returned satisfies `arcbench.models.plugins.PlanningWorldModel`.
     """
     ckpt = load_file(predictor_path)
     family = (ckpt.get("arch") or {}).get("family") if isinstance(ckpt, dict) else None
@@ -122,6 +123,8 @@ def load_world_model(
         return module.load(
             encoder_path, predictor_path, ckpt, float(settings.get("alpha", 0.1)), device
         )
+    if encoder_path is None:
+        raise ConfigError(f"{predictor_path}: a model of family {family!r} needs an encoder file")
     parts = released_parts(predictor_path, ckpt)
     arch = parts.get("arch") or settings.get("arch")
     stats = parts.get("stats") or settings.get("data_stats")

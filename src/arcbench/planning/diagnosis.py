@@ -39,11 +39,18 @@ class Variant:
     k: int
 
 
-def variants(spec: StudySpec, official: CEMConfig) -> list[Variant]:
+def _objectives(spec: StudySpec, oracle: bool) -> tuple[str, ...]:
+    """The study's objective, then the oracle where this job plans it: a job of a further
+    objective, or of a control sharing its action units with another family, leaves the oracle's
+    rows to the primary job (they do not depend on the model's objective)."""
+    return (spec.objective, tables.ORACLE_OBJECTIVE) if oracle else (spec.objective,)
+
+
+def variants(spec: StudySpec, official: CEMConfig, oracle: bool = True) -> list[Variant]:
     """Both objectives at the masking budget (k=1 and k=H) and at the official one (k=H)."""
     return [
         variant
-        for objective in (spec.objective, tables.ORACLE_OBJECTIVE)
+        for objective in _objectives(spec, oracle)
         for variant in (
             Variant(objective, "masking", spec.planner, 1),
             Variant(objective, "masking", spec.planner, spec.planner.horizon),
@@ -75,12 +82,10 @@ def _kept_outcome(kept: dict[str, np.ndarray]) -> dict[str, bool | float | int]:
     return {name: kept[name].item() for name in OUTCOME}  # the Python scalars planned ones are
 
 
-def development_variants(spec: StudySpec) -> list[Variant]:
+def development_variants(spec: StudySpec, oracle: bool = True) -> list[Variant]:
     """The development episodes' re-plannings (model selection): k=1 at the masking budget,
     with the model's objective and with the oracle, whose success is the ceiling."""
-    return [
-        Variant(o, "masking", spec.planner, 1) for o in (spec.objective, tables.ORACLE_OBJECTIVE)
-    ]
+    return [Variant(o, "masking", spec.planner, 1) for o in _objectives(spec, oracle)]
 
 
 def run_diagnosis(

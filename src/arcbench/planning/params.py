@@ -25,6 +25,23 @@ def _entry(table: dict[str, Any], key: str, env: str) -> Any:
     return table[env]
 
 
+# The floor baselines of the closed loop (arcbench.planning.floors): no model, no planning.
+FLOOR_BASELINES = ("zero_action", "random_action")
+
+# A control family plans with an objective of its own, whatever `closed_loop.objective` says:
+# the proprio-only control has no latent, only the proprio to compare.
+CONTROL_OBJECTIVES = {"proprio_only": "proprio_l2"}
+
+
+def family_objectives(config: dict[str, Any], family: str) -> list[str]:
+    """The objectives one closed-loop family plans with, the primary first: a control's own;
+    every objective of `closed_loop.objective` for the `objective_families`; else the first."""
+    if family in CONTROL_OBJECTIVES:
+        return [CONTROL_OBJECTIVES[family]]
+    cl = config["closed_loop"]
+    return list(cl["objective"]) if family in cl["objective_families"] else [cl["objective"][0]]
+
+
 def study_params(config: dict[str, Any], env: str, study: str = "closed_loop") -> dict[str, Any]:
     """One env's closed-loop study at the configured scale, as the rule's plain params:
     `closed_loop` (the masking study: a k sweep on the first seed, a confirmation on the
@@ -44,7 +61,7 @@ def study_params(config: dict[str, Any], env: str, study: str = "closed_loop") -
         "sweep_ks": ks[0],
         "confirm_ks": ks[1],
         "steps": _entry(cl["steps"], "closed_loop.steps", env),
-        "objective": cl["objective"],
+        "objective": cl["objective"][0],
         "planner": counts["planner"],
     }
 

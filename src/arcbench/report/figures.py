@@ -181,6 +181,13 @@ def _success_axes(ax, env: str, ks: list[int]) -> None:
     ax.set_title(_label(env, ENV_NAMES))
 
 
+def primary_runs(rows: pd.DataFrame) -> pd.DataFrame:
+    """Figure 5's runs: the models under the primary objective (the first model row's), not the
+    attribution runs - further objectives, controls, floors (`channel_attribution.csv`)."""
+    models = rows[rows["kind"] == "model"]
+    return models[models["objective"] == models["objective"].iloc[0]] if len(models) else models
+
+
 def replan_k(frame: pd.DataFrame) -> Figure:
     """Figure 5: success against the replan interval k per domain - the first seed's sweep as a
     line, the pooled k=1 / k=6 confirmation as markers with Wilson 95% intervals."""
@@ -188,7 +195,7 @@ def replan_k(frame: pd.DataFrame) -> Figure:
     fig = Figure(figsize=(4.2 * len(envs), 3.4), layout="constrained")
     axes = np.atleast_1d(fig.subplots(1, len(envs)))
     for ax, env in zip(axes, envs, strict=True):
-        rows = frame[frame["env"] == env]
+        rows = primary_runs(frame[frame["env"] == env])
         sweep = rows[rows["group"] == "sweep"].sort_values("k")
         ax.plot(sweep["k"], 100 * sweep["rate"], marker="o", label="sweep (first seed)")
         conf = rows[rows["group"] == "confirmation"].sort_values("k")
@@ -259,7 +266,10 @@ FIGURES = {
     "official_audits": (official_audits, ("env", "model", *WRONG_HIT, *REGRET)),
     "topology_stress": (topology_stress, ("env", "protocol", "scorer", *WRONG_HIT, *REGRET)),
     "cem_budget": (cem_budget, ("env", "budget", "scorer", "mean_regret", "ci_low", "ci_high")),
-    "replan_k": (replan_k, ("env", "group", "k", "rate", "wilson_low", "wilson_high")),
+    "replan_k": (
+        replan_k,
+        ("env", "model", "objective", "kind", "group", "k", "rate", "wilson_low", "wilson_high"),
+    ),
     "vjepa_replan_k": (
         vjepa_replan_k,
         ("env", "backbone", *(f"k{k}_{c}" for k in (1, 6) for c in ("rate", "ci_low", "ci_high"))),

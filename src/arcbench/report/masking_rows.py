@@ -5,7 +5,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from arcbench.audit.masking import diagnosis_rows, enrichment_rows, masking_row, replan_rows
+from arcbench.audit.attribution import attribution_rows
+from arcbench.audit.masking import (
+    diagnosis_rows,
+    enrichment_rows,
+    floor_replan_rows,
+    floor_row,
+    masking_row,
+    replan_rows,
+)
 from arcbench.formats import tables
 from arcbench.report.writers import TexSpec
 
@@ -14,6 +22,16 @@ Entry = dict[str, Any]
 
 def _episodes(entry: Entry) -> Any:
     return tables.read("episodes", entry["episodes"]).to_pandas()
+
+
+def _run(entry: Entry) -> dict[str, str]:
+    """What every closed-loop row says of its run: model, objective and kind (`model`, a
+    `control` such as the proprio-only family, or a `floor` baseline)."""
+    return {"model": entry["model"], "objective": entry["objective"], "kind": entry["kind"]}
+
+
+def _floor(entry: Entry) -> bool:
+    return entry["kind"] == "floor"
 
 
 # Table 6's domains in the paper; Wall and MetaWorld rows are beyond it
@@ -32,9 +50,13 @@ def masking(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, An
     return [
         {
             "env": e["env"],
-            "model": e["model"],
+            **_run(e),
             "label": domain_label(e["env"], PAPER_DOMAINS),
-            **masking_row(_episodes(e), level, resamples, seed),
+            **(
+                floor_row(_episodes(e))
+                if _floor(e)
+                else masking_row(_episodes(e), level, resamples, seed)
+            ),
         }
         for e in entries
     ]
@@ -42,10 +64,11 @@ def masking(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, An
 
 def replan_k(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
     """Figure 5's table: per env x model, the sweep and the confirmation rows."""
+    level = settings["level"]
     return [
-        {"env": e["env"], "model": e["model"], **row}
+        {"env": e["env"], **_run(e), **row}
         for e in entries
-        for row in replan_rows(_episodes(e), settings["level"])
+        for row in (floor_replan_rows if _floor(e) else replan_rows)(_episodes(e), level)
     ]
 
 
@@ -54,15 +77,27 @@ ENRICHMENT_DOMAINS = ("pointmaze",)
 
 
 def enrichment(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
-    """The Mirage enrichment of rescue: per env x model, the median and quartile splits of the
-    confirmation episodes by their first-plan prior regret."""
+    """The Mirage enrichment of rescue: per env x model x objective, the splits of the
+    confirmation episodes by their first-plan prior regret (primary and sensitivity rows). A
+    floor has no first plan, so no row."""
     rows = []
     for e in entries:
+        if _floor(e):
+            continue
         probe = tables.read("mirage_probe", e["probe"]).to_pandas()
         label = domain_label(e["env"], ENRICHMENT_DOMAINS)
         for row in enrichment_rows(_episodes(e), probe, settings["level"]):
-            rows.append({"env": e["env"], "model": e["model"], "label": label, **row})
+            rows.append({"env": e["env"], **_run(e), "label": label, **row})
     return rows
+
+
+def run_cell(row: dict[str, Any]) -> str:
+    """A closed-loop row's run as a table shows it: model and objective, a control or floor
+    labelled as such."""
+    if row["kind"] == "floor":
+        return f"floor: {row['model']}"
+    control = "control: " if row["kind"] == "control" else ""
+    return f"{control}{row['model']} ({row['objective'].replace('_', ' ')})"
 
 
 def _cells(row: dict[str, Any]) -> dict[str, str]:
@@ -70,13 +105,14 @@ def _cells(row: dict[str, Any]) -> dict[str, str]:
     beyond = "" if row["label"] == PAPER else " (beyond the paper)"
     return {
         "domain": f"{row['env']}{beyond}",
+        "model": run_cell(row),
         "k1": f"{row['k1_success']}/{n} ({100 * row['k1_rate']:.1f}\\%)",
         "k6": f"{row['k6_success']}/{n} ({100 * row['k6_rate']:.1f}\\%)",
         "delta": f"{row['delta_pp']:+.1f}",
         "ci": f"[{row['ci_low_pp']:.1f}, {row['ci_high_pp']:.1f}]",
         "discordant": f"{row['discordant_k1_only']} / {row['discordant_k6_only']}",
         "p": f"{row['mcnemar_p']:.3g}",
-        "queries": f"{row['query_ratio']:.1f}$\\times$",
+        "queries": "--" if row["kind"] == "floor" else f"{row['query_ratio']:.1f}$\\times$",
     }
 
 
@@ -112,17 +148,47 @@ def diagnosis(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, 
     episodes."""
     rows = []
     for e in entries:
-        frame = tables.read("diagnosis", e["diagnosis"]).to_pandas()
+        if _floor(e):
+            frame = _floor_diagnosis(e)
+        else:
+            frame = tables.read("diagnosis", e["diagnosis"]).to_pandas()
         for row in diagnosis_rows(frame, settings["level"]):
             rule = SUCCESS_RULES[e["env"]]
-            rows.append({"env": e["env"], "model": e["model"], **row, "success_rule": rule})
+            run = {"model": e["model"], "kind": e["kind"]}
+            rows.append({"env": e["env"], **run, **row, "success_rule": rule})
     return rows
 
 
+FLOOR_BUDGET = "floor"  # a floor's budget in the diagnosis table: no planner at all
+
+
+def _floor_diagnosis(entry: Entry) -> Any:
+    """A floor's episodes as diagnosis rows (objective: the baseline, budget `floor`, k = 0,
+    no planner): the diagnosed episodes only - the first seed's first `first` of the masking
+    study, or every development episode."""
+    frame = _episodes(entry)
+    if "first" in entry:
+        first = frame["seed"] == frame["seed"].min()
+        frame = frame[first & (frame["episode"] < entry["first"])]
+    frame = frame.assign(
+        objective=entry["model"], budget=FLOOR_BUDGET, iterations=0, samples=0, elites=0
+    )
+    return frame
+
+
+def _objective_cell(row: dict[str, Any]) -> str:
+    if row["objective"] == tables.ORACLE_OBJECTIVE:
+        return "oracle (simulator)"
+    if row["kind"] == "floor":
+        return f"floor ({row['objective']})"
+    if row["kind"] == "control":
+        return f"control {row['model']} ({row['objective']})"
+    return f"model ({row['objective']})"
+
+
 def _diagnosis_cells(row: dict[str, Any]) -> dict[str, str]:
-    oracle = row["objective"] == tables.ORACLE_OBJECTIVE
     return {
-        "objective": "oracle (simulator)" if oracle else f"model ({row['objective']})",
+        "objective": _objective_cell(row),
         "budget": f"{row['budget']} {row['iterations']}x{row['samples']}x{row['elites']}",
         "success": f"{row['successes']}/{row['episodes']}",
         "ci": f"[{100 * row['wilson_low']:.0f}, {100 * row['wilson_high']:.0f}]",
@@ -144,4 +210,47 @@ DIAGNOSIS = TexSpec(
     "simulator oracle, at the masking and the official CEM budgets (a diagnostic: the oracle "
     "executes candidates).",
     _diagnosis_cells,
+)
+
+
+def attribution(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str, Any]]:
+    """Which channel plans (arcbench.audit.attribution): per env, every pair of its closed-loop
+    runs - models under each objective, the controls, the floors - on their paired k=1
+    episodes."""
+    by_env: dict[str, list[tuple[str, Any]]] = {}
+    for e in entries:
+        by_env.setdefault(e["env"], []).append((run_cell(e), _episodes(e)))
+    return [
+        {**row, "label": domain_label(env, PAPER_DOMAINS)}
+        for env, runs in by_env.items()
+        for row in attribution_rows(env, runs, settings["level"])
+    ]
+
+
+def _attribution_cells(row: dict[str, Any]) -> dict[str, str]:
+    n = row["episodes"]
+    return {
+        "a_cell": f"{row['a_successes']}/{n}",
+        "b_cell": f"{row['b_successes']}/{n}",
+        "discordant": f"{row['a_only']} / {row['b_only']}",
+        "p": f"{row['mcnemar_p']:.3g}",
+    }
+
+
+ATTRIBUTION = TexSpec(
+    [
+        ("env", "Domain"),
+        ("a", "Run A"),
+        ("a_cell", "A success"),
+        ("b", "Run B"),
+        ("b_cell", "B success"),
+        ("discordant", "Discordant (A-only / B-only)"),
+        ("p", "McNemar $p$"),
+        ("better", "Better (p < 0.05)"),
+    ],
+    "Which channel plans: every pair of an env's closed-loop runs at $k=1$ on the same episodes "
+    "(the latent with and without the proprio term, the proprio-only control without images, "
+    "the stand-in, and the floors that do not plan), exact McNemar test on the discordant "
+    "episodes.",
+    _attribution_cells,
 )

@@ -17,7 +17,9 @@ def planned_episodes(entries, artifact="episodes_seed", studies=None):
     """The per-seed episode files of closed-loop entries: the traced planner jobs wrote them
     (a study's merged episodes come from an untraced merge of these)."""
     studies = STUDIES if studies is None else studies
-    return [f for e in entries for f in seed_files(artifact, Namespace(**e), studies)]
+    return [
+        f for e in entries for f in seed_files(artifact, entry_wildcards(e), studies)
+    ]
 
 
 def leakage_inputs(wildcards):
@@ -46,8 +48,8 @@ def leakage_inputs(wildcards):
     if wildcards.model == "gap":  # the probe's train data and every planner's episodes
         return gap_outputs(wildcards.env)
     if wildcards.model == "masking":  # the planner's episodes, and its diagnostic probe
-        where = [{"env": wildcards.env, "model": m} for m in CLOSED_LOOP_MODELS]
-        return planned_episodes(where) + [path("mirage_probe", **w) for w in where]
+        where = [e for e in masking_entries(wildcards) if e["env"] == wildcards.env]
+        return planned_episodes(where) + [e["probe"] for e in where]
     if (
         wildcards.model == "cadence"
     ):  # the planner's episodes with each swapped backbone

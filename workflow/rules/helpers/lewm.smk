@@ -37,11 +37,12 @@ def lewm_settings(wildcards):
 def development_spec(wildcards):
     """The env's development episodes: the masking study's env, steps, objective and CEM
     budget on the development seed, `dev_episodes` of them."""
-    return {
+    study = {
         **STUDIES[wildcards.env],
         "seeds": [config["lewm"]["dev_seed"]],
         "episodes": lewm_counts()["dev_episodes"][wildcards.env],
     }
+    return planned_study(study, wildcards) if hasattr(wildcards, "model") else study
 
 
 def closed_loop_seeds(wildcards):
@@ -58,15 +59,29 @@ def lewm_envs():
     return sorted({*config["scoring"]["envs"], *config["closed_loop"]["envs"]})
 
 
+# The families whose development episodes are kept: the end-to-end JEPA and its control.
+DEVELOPED = ("lewm", "proprio_only")
+
+
 def development_entries(wildcards):
-    return [
+    """The development episodes of the end-to-end JEPA under each of its objectives and of
+    its proprio-only control, then the floors on the same episodes."""
+    runs = [
         {
             "env": env,
-            "model": "lewm",
-            "diagnosis": path("lewm_dev", env=env, model="lewm"),
+            "model": model,
+            "objective": objective,
+            "kind": run_kind(model),
+            "diagnosis": planned_path(
+                "lewm_dev", primary, objective, env=env, model=model
+            ),
         }
+        for model, objective, primary in planned_runs()
+        if model in DEVELOPED
         for env in config["closed_loop"]["envs"]
     ]
+    floors = [{**e, "diagnosis": e["episodes"]} for e in floor_entries("development")]
+    return runs + floors
 
 
 def lewm_audits_entries(wildcards):

@@ -131,6 +131,8 @@ def model_files(wildcards):
             "encoder": path("lewm_encoder", **where),
             "predictor": path("lewm_predictor", **where),
         }
+    if wildcards.model == "proprio_only":  # the control: a predictor file only
+        return {"predictor": path("proprio_predictor", env=wildcards.env)}
     if wildcards.model.startswith("local"):
         variant, epochs = local_model(wildcards.model)
         where = {"env": wildcards.env, "variant": variant}

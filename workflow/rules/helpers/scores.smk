@@ -3,7 +3,10 @@
 
 def score_settings(wildcards):
     """How a pool is scored; for official models also the released dims and DATA_STATS."""
-    local = wildcards.model.startswith("local") or wildcards.model == "lewm"
+    local = wildcards.model.startswith("local") or wildcards.model in (
+        "lewm",
+        "proprio_only",
+    )
     backbone = swap_backbone(wildcards.model)
     source = "trained locally in this DAG" if local else "official release"
     if backbone:
