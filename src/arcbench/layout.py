@@ -45,7 +45,7 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "lewm_predictor": ("model", "results/models/{env}/lewm/lewm_predictor.pth"),
     "lewm_training": ("model", "results/models/{env}/lewm/training.json"),
     # the proprio-only control (arcbench.models.proprio_only): lewm's recipe without images
-    "proprio_predictor": ("model", "results/models/{env}/proprio_only/predictor.pth"),
+    "proprio_predictor": ("model", "results/models/{env}/proprio_only/proprio_predictor.pth"),
     "proprio_training": ("model", "results/models/{env}/proprio_only/training.json"),
     "lewm_dev": ("episodes", "results/closed_loop/development/{env}/{model}/episodes.parquet"),
     # the official encoder swap's predictor on a released frozen backbone

@@ -53,6 +53,7 @@ def _masking_seed(counts: Counts, env: str, seed: str) -> float:
 # units of one seed's job).
 STUDIES: dict[str, tuple[str, Callable[[Counts, str, str], float]]] = {
     "masking_episodes": ("closed_loop", _masking_seed),
+    "masking_episodes_objective": ("closed_loop", _masking_seed),  # a further objective's
     "cadence_episodes": ("cadence", lambda c, env, seed: float(c["cadence"]["episodes"][env])),
 }
 
@@ -104,7 +105,16 @@ UNITS: dict[str, Units] = {
     "lewm_dataset": lambda c, w: _lewm_data(c, w["env"]),
     "train_lewm": lambda c, w: float(c["lewm"]["steps"][w["env"]]),
     "lewm_development": lambda c, w: float(c["lewm"]["dev_episodes"][w["env"]]),
+    "train_proprio_only": lambda c, w: float(c["lewm"]["steps"][w["env"]]),  # lewm's budget
+    "floor_episodes": lambda c, w: (
+        float(c["lewm"]["dev_episodes"][w["env"]])
+        if w["study"] == "development"
+        else float(c["closed_loop"]["episodes"][w["env"]] * len(c["closed_loop"]["seeds"]))
+    ),
 }
+# A further objective's jobs do the work of the primary one's.
+for _rule in ("mirage_probe", "planning_diagnosis", "lewm_development"):
+    UNITS[f"{_rule}_objective"] = UNITS[_rule]
 
 
 @dataclass(frozen=True)

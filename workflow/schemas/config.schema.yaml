@@ -766,7 +766,8 @@ properties:
     properties:
       local_families:
         description: 'the local model families the closed-loop studies and the diagnosis run under models:
-          local (local: the JEPA-WM-layout stand-in; lewm: the end-to-end JEPA)'
+          local (local: the JEPA-WM-layout stand-in; lewm: the end-to-end JEPA; proprio_only: its control
+          without the image input, planned with proprio_l2)'
         type: array
         items: {enum: [local, lewm, proprio_only]}
         minItems: 1

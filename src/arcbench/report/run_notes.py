@@ -57,7 +57,8 @@ def _closed_loop(config: Config) -> str:
         f"{len(seeds)} seeds x paired episodes per seed ({per_env}) at k = "
         f"{' vs '.join(str(k) for k in counts['confirm_ks'])}; the k sweep "
         f"({', '.join(str(k) for k in counts['sweep_ks'])}) on seed {seeds[0]}; "
-        f"{_planner(counts['planner'])}; families: {families}"
+        f"{_planner(counts['planner'])}; families: {families}; objectives: "
+        f"{', '.join(config['closed_loop']['objective'])} (the first primary)"
     )
 
 
@@ -123,6 +124,7 @@ NOTES: dict[str, Callable[[Config], str]] = {
     "replan_k": _closed_loop,
     "figure_replan_k": _closed_loop,
     "mirage_enrichment": _closed_loop,
+    "channel_attribution": _closed_loop,
     "planning_diagnosis": _diagnosis,
     "figure_masking_example": _closed_loop,
     "vjepa_masking": _cadence,

@@ -53,6 +53,7 @@ PAGES = (
     Page("replan_k", "figure", PLANNING, "5.3 Closed-loop replanning masks the failure"),
     Page("mirage_enrichment", "table", PLANNING, "5.3 Closed-loop replanning masks the failure"),
     Page("planning_diagnosis", "table", PLANNING, "5.3 Closed-loop replanning masks the failure"),
+    Page("channel_attribution", "table", PLANNING, "5.3 Closed-loop replanning masks the failure"),
     Page("masking_example", "figure", PLANNING, "5.3 Closed-loop replanning masks the failure"),
     Page("vjepa_masking", "table", PLANNING, "5.3 Encoder-swap cadence"),
     Page("vjepa_replan_k", "figure", PLANNING, "5.3 Encoder-swap cadence"),

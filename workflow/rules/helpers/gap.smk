@@ -15,7 +15,8 @@ def gap_spec(wildcards):
 
 
 def gap_entries(wildcards):
-    """Every gap env x planner's episodes under each closed-loop model."""
+    """Every gap env x planner's episodes under each closed-loop model (not the controls: the
+    gap study plans the primary objective, which a control has no latent for)."""
     return [
         {
             "env": env,
@@ -24,6 +25,7 @@ def gap_entries(wildcards):
             "episodes": path("gap_episodes", env=env, model=model, planner=planner),
         }
         for model in CLOSED_LOOP_MODELS
+        if model not in CONTROL_OBJECTIVES
         for env, planner in GAP
     ]
 
