@@ -48,7 +48,9 @@ def _settings(**changes: object) -> LeWMSettings:
 
 
 def test_same_settings_same_bytes_and_the_recipe_is_lewms() -> None:
-    (first, report), (second, _) = (train_proprio_only(_data(), STATS, _settings(), 32) for _ in "ab")
+    (first, report), (second, _) = (
+        train_proprio_only(_data(), STATS, _settings(), 32) for _ in "ab"
+    )
     assert save_bytes(first) == save_bytes(second)
     assert first["arch"]["family"] == "proprio_only" and first["arch"]["latent"] == 0
     assert (first["arch"]["pred_hidden"], first["arch"]["pred_depth"]) == (16, 2)  # lewm's

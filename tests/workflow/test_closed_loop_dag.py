@@ -7,19 +7,36 @@ import json
 
 import pandas as pd
 import pytest
-from conftest import Workflow
+from conftest import SMOKE_TARGETS, Workflow, scheduled_jobs
+
+from arcbench.infra.config import load_yaml
 
 pytestmark = pytest.mark.smoke
 CLOSED_ENVS = ("pointmaze", "pusht", "wall", "metaworld")
-FAMILIES = ("local", "lewm")  # closed_loop.local_families: the stand-in and the end-to-end JEPA
+FAMILIES = ("local", "lewm")  # the model families of closed_loop.local_families
+PLANNED = ("local", "lewm", "proprio_only")  # ... with the proprio-only control
+# every closed-loop run in table order: (model, objective, kind); lewm plans every objective of
+# closed_loop.objective, the control its own, the floors none
+RUNS = (
+    ("local", "official_l2", "model"),
+    ("lewm", "official_l2", "model"),
+    ("lewm", "visual_l2", "model"),
+    ("proprio_only", "proprio_l2", "control"),
+    ("zero_action", "none", "floor"),
+    ("random_action", "none", "floor"),
+)
 
 
 def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
     work = smoke.workdir
     masking = pd.read_csv(work / "results/tables/masking.csv")
-    assert list(zip(masking["model"], masking["env"], strict=True)) == [
-        (model, env) for model in FAMILIES for env in CLOSED_ENVS
+    columns = ["model", "objective", "kind", "env"]
+    assert list(masking[columns].itertuples(index=False, name=None)) == [
+        (*run, env) for run in RUNS for env in CLOSED_ENVS
     ]  # the stand-in's rows first, as before the end-to-end JEPA's were added
+    floors = masking[masking["kind"] == "floor"]
+    assert (floors["k1_success"] == floors["k6_success"]).all() and (floors["delta_pp"] == 0).all()
+    masking = masking[masking["model"] == "local"]
     ratio = dict(zip(masking["env"], masking["query_ratio"], strict=False))
     # six plans at k=1 for one at k=6 in 30 steps; MetaWorld's 100 steps: 20 plans for 4
     assert ratio == {"pointmaze": 6.0, "pusht": 6.0, "wall": 6.0, "metaworld": 5.0}
@@ -29,7 +46,8 @@ def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
         (masking["discordant_k1_only"] + masking["discordant_k6_only"]) <= masking["pairs"]
     ).all()
     replan = pd.read_csv(work / "results/tables/replan_k.csv")
-    assert set(replan["group"]) == {"sweep", "confirmation"}
+    assert set(replan["group"]) == {"sweep", "confirmation", "floor"}
+    assert set(replan[replan["group"] == "floor"]["kind"]) == {"floor"}
     figures = ("replan_k.pdf", "replan_k.png", "masking_example.pdf", "masking_example.png")
     for name in ("masking.tex", *(f"../figures/{f}" for f in figures)):
         assert (work / "results/tables" / name).stat().st_size > 0
@@ -43,7 +61,13 @@ def test_masking_tables_and_figure_are_built(smoke: Workflow) -> None:
 
 def test_the_mirage_enrichment_is_built_and_labelled(smoke: Workflow) -> None:
     table = pd.read_csv(smoke.workdir / "results/tables/mirage_enrichment.csv")
-    assert set(table["split"]) == {"median", "quartile"}
+    assert set(table["split"]) == {"median", "quartile", "top1_wrong"}
+    primary = table[table["role"] == "primary"]
+    assert set(zip(primary["split"], primary["population"], strict=True)) == {
+        ("median", "pooled"), ("quartile", "pooled")
+    }  # fmt: skip
+    runs = set(zip(table["model"], table["objective"], table["kind"], strict=True))
+    assert runs == {run for run in RUNS if run[2] != "floor"}  # a floor has no first plan
     labels = dict(zip(table["env"], table["label"], strict=False))
     beyond = {env: "beyond the paper" for env in CLOSED_ENVS if env != "pointmaze"}
     assert labels == {"pointmaze": "paper domain", **beyond}
@@ -73,11 +97,17 @@ def test_the_planning_diagnosis_replans_the_masking_episodes(smoke: Workflow) ->
     """The model rows at the masking budget are the masking study's own episodes, re-run; the
     oracle (simulator cost) and the official budget are rows beside them."""
     table = pd.read_csv(smoke.workdir / "results/tables/planning_diagnosis.csv")
-    assert set(table["objective"]) == {"official_l2", "simulator"}
-    assert set(zip(table["budget"], table["k"], strict=True)) == {
+    planned = table[table["kind"] != "floor"]
+    assert set(zip(planned["model"], planned["objective"], strict=True)) == {
+        ("local", "official_l2"), ("local", "simulator"), ("lewm", "official_l2"),
+        ("lewm", "simulator"), ("lewm", "visual_l2"), ("proprio_only", "proprio_l2"),
+    }  # fmt: skip
+    assert set(zip(planned["budget"], planned["k"], strict=True)) == {
         ("masking", 1), ("masking", 6), ("official", 6)
     }  # fmt: skip
-    assert set(table["model"]) == set(FAMILIES)
+    floors = table[table["kind"] == "floor"]
+    assert set(floors["objective"]) == {"zero_action", "random_action"}
+    assert set(floors["episodes"]) == set(planned["episodes"])  # the diagnosed episodes only
     for env, model in ((e, m) for e in ("pointmaze", "pusht") for m in FAMILIES):
         base = smoke.workdir / "results/closed_loop"
         rerun = pd.read_parquet(base / f"diagnosis/{env}/{model}/episodes.parquet")
@@ -95,22 +125,74 @@ def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
         report = json.loads(
             (smoke.workdir / f"results/audits/leakage/masking/{env}.json").read_text()
         )
-        # a job per episode seed and family
-        assert report["ok"] and report["checked_jobs"] == 2 * len(FAMILIES)
+        # a job per episode seed and planned run (each family, each objective of lewm)
+        planned = [run for run in RUNS if run[2] != "floor"]
+        assert report["ok"] and report["checked_jobs"] == 2 * len(planned)
         for job in report["jobs"]:
-            assert job["job"].startswith("masking_episodes[") and job["roles_allowed"] == [
-                "checkpoint",
-                "model",
-            ]
+            assert job["job"].split("[")[0] in {"masking_episodes", "masking_episodes_objective"}
+            assert job["roles_allowed"] == ["checkpoint", "model"]
             assert {e["role"] for e in job["opened"]} == {"model"}
-        probes = [f"results/closed_loop/masking/{env}/{m}/mirage_probe.parquet" for m in FAMILIES]
+        probes = [f"results/closed_loop/masking/{env}/{m}/mirage_probe.parquet" for m in PLANNED]
+        probes.append(f"results/closed_loop/masking/{env}/lewm/visual_l2/mirage_probe.parquet")
         assert sorted(report["diagnostic_tables"]) == sorted(probes)  # executed costs, by design
 
 
-@pytest.mark.parametrize("model", FAMILIES)
+@pytest.mark.parametrize("model", PLANNED)
 @pytest.mark.parametrize("env", CLOSED_ENVS)
 def test_every_stored_episode_replays_exactly(smoke: Workflow, env: str, model: str) -> None:
     config = str(smoke.repo / "config.yaml")
     proc = smoke.arcbench("replay", "--env", env, "--model", model, "--config", config)
     assert proc.returncode == 0, proc.stderr
     assert f"replayed 4 episode(s) of {env}/{model}: 0 differ" in proc.stdout
+
+
+def test_every_closed_loop_product_has_both_objectives_the_control_and_the_floors(
+    smoke: Workflow,
+) -> None:
+    """lewm x {official_l2, visual_l2}, the proprio-only control and the floors reach every
+    closed-loop table, and the attribution table compares every pair of an env's runs."""
+    work = smoke.workdir / "results/tables"
+    for table in ("masking", "replan_k"):
+        rows = pd.read_csv(work / f"{table}.csv")
+        found = set(zip(rows["model"], rows["objective"], rows["kind"], strict=True))
+        assert found == set(RUNS), table
+    attribution = pd.read_csv(work / "channel_attribution.csv")
+    for env in CLOSED_ENVS:
+        pairs = attribution[attribution["env"] == env]
+        assert len(pairs) == len(RUNS) * (len(RUNS) - 1) // 2
+        assert "lewm (visual l2)" in set(pairs["a"]) | set(pairs["b"])
+        assert "control: proprio_only (proprio l2)" in set(pairs["a"]) | set(pairs["b"])
+        assert (pairs["a_only"] + pairs["b_only"] <= pairs["episodes"]).all()
+    assert (work / "channel_attribution.tex").stat().st_size > 0
+    further = smoke.workdir / "results/closed_loop/masking/pusht/lewm/visual_l2/episodes.parquet"
+    primary = smoke.workdir / "results/closed_loop/masking/pusht/lewm/episodes.parquet"
+    a, b = pd.read_parquet(further), pd.read_parquet(primary)
+    assert list(a["start"].map(tuple)) == list(b["start"].map(tuple))  # the same episodes
+
+
+def test_adding_an_objective_reruns_only_its_jobs_and_the_tables(smoke: Workflow) -> None:
+    """A further objective of closed_loop.objective is a run of its own: no existing episode,
+    probe, diagnosis, development or training job reruns; dropping one reruns tables only."""
+    assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
+    config = load_yaml(smoke.repo / "config.yaml")
+    envs, seeds = len(CLOSED_ENVS), len(config["scales"]["smoke"]["closed_loop"]["seeds"])
+    diagnosed = len(config["closed_loop"]["diagnosis_envs"])
+    tables = {  # the tables that read the closed loop's runs, and what is drawn from them
+        "masking", "replan_k", "mirage_enrichment", "planning_diagnosis_table",
+        "lewm_development_table", "channel_attribution", "paper_comparison", "summary", "figure",
+    }  # fmt: skip
+    added = "closed_loop={'objective': ['official_l2', 'visual_l2', 'l1']}"
+    jobs = scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS, "--config", added).stdout)
+    assert {"masking", "planning_diagnosis_table", "channel_attribution"} <= set(jobs)
+    assert {k: v for k, v in jobs.items() if k not in tables} == {
+        "masking_episodes_objective": envs * seeds,
+        "masking_merge_objective": envs,
+        "mirage_probe_objective": envs,
+        "planning_diagnosis_objective": diagnosed,
+        "lewm_development_objective": envs,
+        "leakage_audit": envs,  # the planner's audit of each env reads the new traced jobs
+        "leakage_audit_all": 1,
+    }
+    dropped = "closed_loop={'objective': ['official_l2']}"
+    jobs = scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS, "--config", dropped).stdout)
+    assert set(jobs) <= set(tables) | {"leakage_audit", "leakage_audit_all"}, jobs

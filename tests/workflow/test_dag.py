@@ -151,14 +151,24 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     cadence_seeds = len(config["scales"]["smoke"]["cadence"]["seeds"])
     cadence_envs = 2  # Push-T, MetaWorld: one episodes job per backbone, one audit per env
     gap_envs = len(config["gap"]["envs"])  # one probe-data job, audit per env; one per planner
-    # the closed-loop studies run each local family: the stand-in and the end-to-end JEPA, which
-    # is trained and scored on every scored env (its score audits, its Table 2 columns)
+    # the closed-loop studies run each local family: the stand-in, the end-to-end JEPA (trained
+    # and scored on every scored env: its score audits, its Table 2 columns) and its proprio-only
+    # control; the end-to-end JEPA also plans each further objective of the list; the floors
+    # run on the masking and the development episodes; the gap study plans no control
     families = len(config["closed_loop"]["local_families"])
+    further = len(config["closed_loop"]["objective"]) - 1
+    gap_families = families - 1
     lewm_scores = len(scored)
+    floors = {"floor_episodes": 2 * closed_envs * len(config["closed_loop"]["floors"])}
     audits = (
         score_jobs + lewm_scores + probe_envs + topology + closed_envs + cadence_envs + gap_envs
     )
-    development = {"lewm_development": closed_envs, "lewm_development_table": 1}
+    development = {
+        "lewm_development": 2 * closed_envs,  # lewm's and its control's
+        "lewm_development_objective": further * closed_envs,
+        "lewm_development_table": 1,
+    }
+    attribution = {"channel_attribution": 1}
 
     def one(*names: str) -> dict[str, int]:
         return {name: 1 for name in names}
@@ -166,15 +176,21 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     # the first-plan probe, and what reads its leakage audit
     first_plan = {
         "mirage_probe": closed_envs * families,
+        "mirage_probe_objective": closed_envs * further,
         **one("mirage_enrichment", "masking", "replan_k", "paper_comparison"),
+        **attribution,
     }
+    diagnosed = len(config["closed_loop"]["diagnosis_envs"])
     diagnosis = {  # the planning diagnosis re-plans episodes through the same code
-        "planning_diagnosis": len(config["closed_loop"]["diagnosis_envs"]) * families,
+        "planning_diagnosis": diagnosed * families,
+        "planning_diagnosis_objective": diagnosed * further,
         "planning_diagnosis_table": 1,
     }
     closed_loop = {
         "masking_episodes": closed_envs * seeds * families,
         "masking_merge": closed_envs * families,
+        "masking_episodes_objective": closed_envs * seeds * further,
+        "masking_merge_objective": closed_envs * further,
         **diagnosis,
         **first_plan,
         **one("masking", "replan_k", "leakage_audit_all", "figure_masking_example"),
@@ -189,7 +205,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
     }
 
     gap_planners = {  # the closed-loop gap's planners and what reads them
-        "gap_episodes": gap_envs * len(config["gap"]["planners"]) * families,
+        "gap_episodes": gap_envs * len(config["gap"]["planners"]) * gap_families,
         "leakage_audit": gap_envs,
         **one("closed_loop_gap", "leakage_audit_all", "paper_comparison"),
     }
@@ -234,6 +250,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         **{k: 1 for k in model_tables},
         **one("cem_budget", "repair_table", "selection_audit", "topology_stress"),
         **one("masking", "replan_k", "mirage_enrichment", "figure_examples", "vjepa_masking"),
+        **attribution,
         "closed_loop_gap": 1,
     }
     cases = {
@@ -285,6 +302,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **cadence,
             **gap,  # the probe's data job reuses the planner's action conversion
             **development,
+            **floors,  # they execute actions through the planner's conversion
             "diagnostic_score": topology,  # the scorer registry holds the diagnostics too
             **one("topology_stress", "figure_examples"),
             "leakage_audit": audits,
@@ -310,6 +328,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         "src/arcbench/models/train.py": {
             **models,
             "train_lewm": lewm_scores,  # it shares the stand-ins' seeded initialisation
+            "train_proprio_only": closed_envs,  # and so does its control
             **after_scores,
             **closed_loop,
             **cadence,
@@ -325,12 +344,18 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "probe_features": n_pools["wall"],
             "leakage_audit": 4,  # local/wall, lewm/wall, probe/wall, masking/wall
             **one("dataset", "train_encoder", "train_predictor", "reproducibility"),
-            **one("lewm_dataset", "train_lewm", "lewm_development", "lewm_development_table"),
-            "score": families,
+            **one("lewm_dataset", "train_lewm", "lewm_development_table", "train_proprio_only"),
+            "lewm_development": 2,  # lewm's and its control's
+            "lewm_development_objective": further,
+            "floor_episodes": 2 * len(config["closed_loop"]["floors"]),  # masking, development
+            "score": 2,  # the stand-in's and lewm's
             "masking_episodes": seeds * families,
             "masking_merge": families,
             "mirage_probe": families,
-            **one("masking", "replan_k", "mirage_enrichment", "lewm_audits"),
+            "masking_episodes_objective": seeds * further,
+            "masking_merge_objective": further,
+            "mirage_probe_objective": further,
+            **one("masking", "replan_k", "mirage_enrichment", "lewm_audits", "channel_attribution"),
             **one("probe_select", "probe_evaluate", "leakage_audit_all", "maze_mirage"),
             **one("probe_reruns", "cem_budget", "repair_table", "selection_audit"),
             **one("paper_comparison"),
@@ -342,11 +367,13 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "lewm_dataset": 4,
             **models,
             "train_lewm": lewm_scores,
+            "train_proprio_only": closed_envs,
             **after_scores,
             **closed_loop,
             **cadence,
             **gap,
             **development,
+            **floors,
             "leakage_audit": audits - topology,  # every audit but the topology diagnostics
             "figure_examples": 1,
         },
@@ -356,7 +383,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "data_stats_comparison": 1,
             "lewm_dataset": 4,
             "train_lewm": lewm_scores,
+            "train_proprio_only": closed_envs,
             **development,
+            **floors,
             "candidate_pool": total,
             "candidate_costs": total,
             "official_costs": len(scored),
@@ -374,6 +403,7 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             **cadence,
             **gap,
             **development,
+            **floors,
             "leakage_audit": closed_envs + cadence_envs + gap_envs,
         },
         "src/arcbench/planning/gap.py": gap_planners,
@@ -391,7 +421,17 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "paper_comparison",
             "planning_diagnosis_table",
             "lewm_development_table",
+            "channel_attribution",
         ),
+        "src/arcbench/audit/attribution.py": one(
+            "masking",
+            "replan_k",
+            "mirage_enrichment",
+            "paper_comparison",
+            "planning_diagnosis_table",
+            "lewm_development_table",
+            "channel_attribution",
+        ),  # the closed-loop tables' row builders are one module
     }
     for module, expected in cases.items():
         redrawn = sum(table_of(name) in expected for name in FIGURES)  # reruns with its table

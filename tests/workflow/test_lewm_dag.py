@@ -40,8 +40,19 @@ def test_lewm_is_trained_and_audited_as_table_2(smoke: Workflow) -> None:
 
 def test_development_episodes_sit_beside_the_oracle(smoke: Workflow) -> None:
     table = pd.read_csv(smoke.workdir / "results/tables/lewm_development.csv")
-    assert set(table["objective"]) == {"official_l2", "simulator"}
-    assert set(table["k"]) == {1} and set(table["budget"]) == {"masking"}
+    runs = table[table["kind"] != "floor"]
+    assert set(zip(runs["model"], runs["objective"], strict=True)) == {
+        ("lewm", "official_l2"),
+        ("lewm", "simulator"),
+        ("lewm", "visual_l2"),
+        ("proprio_only", "proprio_l2"),
+    }  # every objective of the list, the control, the oracle once (in the primary job)
+    assert set(runs["k"]) == {1} and set(runs["budget"]) == {"masking"}
+    floors = table[table["kind"] == "floor"]
+    assert set(floors["objective"]) == {"zero_action", "random_action"}
+    assert set(zip(floors["budget"], floors["k"], strict=True)) == {("floor", 0)}
+    per_env = table.groupby(["env", "model", "objective"])["episodes"].first()
+    assert per_env.nunique() == 1  # the floors ran the development episodes too
     config = load_yaml(smoke.repo / "config.yaml")
     episodes = pd.read_parquet(
         smoke.workdir / "results/closed_loop/development/pointmaze/lewm/episodes.parquet"
@@ -76,15 +87,27 @@ def test_an_edit_to_the_family_reruns_its_chain_and_no_stand_in_job(smoke: Workf
         len(config["closed_loop"]["diagnosis_envs"]),
     )
     seeds = len(config["scales"]["smoke"]["closed_loop"]["seeds"])
+    # the further objective's jobs plan the same model; the proprio-only control is lewm's
+    # predictor, so its chain reruns too (but never a stand-in job)
+    further = {
+        "masking_episodes_objective": envs * seeds,
+        "masking_merge_objective": envs,
+        "mirage_probe_objective": envs,
+        "planning_diagnosis_objective": diagnosed,
+        "lewm_development_objective": envs,
+    }
+    control = {"train_proprio_only": envs}
     chain = {
         "score": len(SCORED),
         # its score audits; the planner's, per env; the closed-loop gap's
         "leakage_audit": len(SCORED) + envs + len(config["gap"]["envs"]),
-        "masking_episodes": envs * seeds,
-        "masking_merge": envs,
-        "mirage_probe": envs,
-        "planning_diagnosis": diagnosed,
-        "lewm_development": envs,
+        "masking_episodes": 2 * envs * seeds,  # lewm's and the control's
+        "masking_merge": 2 * envs,
+        "mirage_probe": 2 * envs,
+        "planning_diagnosis": 2 * diagnosed,
+        "lewm_development": 2 * envs,
+        **further,
+        **control,
         "gap_episodes": len(config["gap"]["envs"]) * len(config["gap"]["planners"]),
         **{
             name: 1
@@ -92,6 +115,7 @@ def test_an_edit_to_the_family_reruns_its_chain_and_no_stand_in_job(smoke: Workf
                 "lewm_audits", "lewm_development_table", "masking", "replan_k",
                 "mirage_enrichment", "planning_diagnosis_table", "leakage_audit_all",
                 "paper_comparison", "summary", "figure", "closed_loop_gap",
+                "channel_attribution",
             )
         },
     }  # fmt: skip
