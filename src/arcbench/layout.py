@@ -58,6 +58,11 @@ TEMPLATES: dict[str, tuple[str, str]] = {
     "episodes": ("episodes", "results/closed_loop/masking/{env}/{model}/episodes.parquet"),
     "trajectories": ("episodes", "results/closed_loop/masking/{env}/{model}/trajectories.npz"),
     "mirage_probe": ("episodes", "results/closed_loop/masking/{env}/{model}/mirage_probe.parquet"),
+    # the same probe's regret under the official evaluation's cost (a sensitivity)
+    "mirage_probe_official": (
+        "episodes",
+        "results/closed_loop/masking/{env}/{model}/mirage_probe_official.parquet",
+    ),
     # one episode seed's share of a study (a job each; the study's files above merge them)
     "episodes_seed": (
         "episodes",
@@ -120,6 +125,7 @@ OBJECTIVE_ARTIFACTS = (
     "episodes",
     "trajectories",
     "mirage_probe",
+    "mirage_probe_official",
     "episodes_seed",
     "trajectories_seed",
     "diagnosis",

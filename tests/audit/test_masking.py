@@ -131,6 +131,29 @@ def test_the_enrichment_sensitivity_rows_by_hand() -> None:
     assert (sweep_median["high_n"], sweep_median["low_n"]) == (2, 3)
 
 
+def test_the_enrichment_under_the_official_cost_reads_its_own_probe() -> None:
+    """(e): the same splits over the pooled pairs, the prior regret from the probe under the
+    official evaluation's cost; the rows under ours are unchanged by it."""
+    episodes = _episodes()
+    keys = episodes[["seed", "episode"]].drop_duplicates()
+    ours = keys.assign(prior_regret=[0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0])
+    official = keys.assign(prior_regret=[0.0] * 5 + [1.0] * 5)  # the reverse order
+    without = enrichment_rows(episodes, ours, 0.95)
+    rows = enrichment_rows(episodes, ours, 0.95, official)
+    assert pd.DataFrame(rows[: len(without)]).equals(pd.DataFrame(without))  # NaN-aware
+    assert {r["cost"] for r in without} == {"ours"}
+    median, wrong = rows[len(without) :]
+    assert (median["cost"], median["split"], median["role"]) == (
+        "official",
+        "median",
+        "sensitivity",
+    )
+    # high official regret: episodes 5-9 (none rescued); low: 0-4 (all five rescued)
+    assert (median["high_rescued"], median["low_rescued"]) == (0, 5)
+    assert median["ratio_uncorrected"] == 0.0
+    assert (wrong["high_n"], wrong["low_n"]) == (5, 5)
+
+
 def test_the_uncorrected_ratio_when_a_group_has_no_rescue() -> None:
     assert uncorrected_ratio(4, 8, 0, 8) == float("inf")  # only the low group has none
     assert uncorrected_ratio(0, 8, 2, 8) == 0.0

@@ -132,8 +132,12 @@ def test_planner_jobs_pass_the_leakage_audit(smoke: Workflow) -> None:
             assert job["job"].split("[")[0] in {"masking_episodes", "masking_episodes_objective"}
             assert job["roles_allowed"] == ["checkpoint", "model"]
             assert {e["role"] for e in job["opened"]} == {"model"}
-        probes = [f"results/closed_loop/masking/{env}/{m}/mirage_probe.parquet" for m in PLANNED]
-        probes.append(f"results/closed_loop/masking/{env}/lewm/visual_l2/mirage_probe.parquet")
+        folders = [f"{m}" for m in PLANNED] + ["lewm/visual_l2"]
+        probes = [
+            f"results/closed_loop/masking/{env}/{folder}/{name}.parquet"
+            for folder in folders
+            for name in ("mirage_probe", "mirage_probe_official")
+        ]
         assert sorted(report["diagnostic_tables"]) == sorted(probes)  # executed costs, by design
 
 

@@ -164,7 +164,8 @@ rule mirage_probe:
     input:
         unpack(model_files),
     output:
-        P.mirage_probe,
+        probe=P.mirage_probe,
+        official=P.mirage_probe_official,
     log:
         "logs/mirage_probe/{env}/{model}.log",
     benchmark:
@@ -188,7 +189,8 @@ rule mirage_probe:
 
 use rule mirage_probe as mirage_probe_objective with:
     output:
-        P.mirage_probe_objective,
+        probe=P.mirage_probe_objective,
+        official=P.mirage_probe_official_objective,
     log:
         "logs/mirage_probe/{env}/{model}/{objective}.log",
     benchmark:

@@ -19,9 +19,10 @@ with job(snakemake) as j:
     model = planning_model(snakemake.input, p.settings)  # the model the closed loop plans with
     spec = StudySpec.from_params(p.study)
     factory = env_factory(spec.env, p.env_settings)
-    table = first_plan_probe(
+    table, official = first_plan_probe(
         model, factory, spec, p.pool, p.seed, snakemake.wildcards.model, p.settings["batch"]
     )
     for seed in spec.seeds:  # release the renderers (the factory built one env per seed)
         factory(seed).close()
-    j.write_bytes(snakemake.output[0], table)
+    j.write_bytes(snakemake.output.probe, table)
+    j.write_bytes(snakemake.output.official, official)

@@ -184,9 +184,17 @@ def uncorrected_ratio(hi_rescued: int, hi_n: int, lo_rescued: int, lo_n: int) ->
 
 
 def _split_row(
-    name: str, population: str, role: str, both: pd.DataFrame, high: Any, low: Any, level: float
+    name: str,
+    population: str,
+    role: str,
+    cost: str,
+    both: pd.DataFrame,
+    split: tuple[Any, Any],
+    level: float,
 ) -> dict[str, Any]:
-    """One enrichment row: rescue among the `high` vs the `low` episodes of `both`."""
+    """One enrichment row: rescue among the `high` vs the `low` episodes of `both`, the prior
+    regret measured under the true cost `cost` (`ours`, or the `official` evaluation's)."""
+    high, low = split
     hi, lo = both[high], both[low]
     hi_rescued, lo_rescued = int(hi["rescued"].sum()), int(lo["rescued"].sum())
     ratio, r_lo, r_hi = rescue_ratio(hi_rescued, len(hi), lo_rescued, len(lo), level)
@@ -195,6 +203,7 @@ def _split_row(
         "split": name,
         "population": population,
         "role": role,
+        "cost": cost,
         "episodes": len(both),
         "high_n": len(hi),
         "high_rescued": hi_rescued,
@@ -212,17 +221,24 @@ def _split_row(
 
 
 def enrichment_rows(
-    episodes: pd.DataFrame, probe: pd.DataFrame, level: float, fast: int = 1, slow: int = 6
+    episodes: pd.DataFrame,
+    probe: pd.DataFrame,
+    level: float,
+    official: pd.DataFrame | None = None,
+    fast: int = 1,
+    slow: int = 6,
 ) -> list[dict[str, Any]]:
     """Rescue (success at k=fast, failure at k=slow) among high- vs low-Mirage episodes, by the
     first-plan prior regret. Primary, over the pooled pairs: a median split (high: above the
     median) and the top vs the bottom quartile. Sensitivity rows, fixed in advance because the
     paper states neither its population nor its split: the split by whether the first plan's
     top-1 is wrong (prior regret > 0), over the pooled pairs and over the sweep seed alone,
-    and the sweep seed's median split. Every row has the uncorrected ratio beside the
-    Haldane-Anscombe one."""
-    both = pairs(episodes, fast, slow).merge(probe[["seed", "episode", "prior_regret"]])
-    both["rescued"] = both["success_fast"] & ~both["success_slow"]
+    and the sweep seed's median split; with `official` (the same probe under the official
+    evaluation's cost), its median split and top-1 split over the pooled pairs. Every row has
+    the uncorrected ratio beside the Haldane-Anscombe one."""
+    paired = pairs(episodes, fast, slow)
+    paired["rescued"] = paired["success_fast"] & ~paired["success_slow"]
+    both = paired.merge(probe[["seed", "episode", "prior_regret"]])
     sweep = both[both["seed"] == both["seed"].min()]
 
     def median(part: pd.DataFrame) -> tuple[Any, Any]:
@@ -235,13 +251,16 @@ def enrichment_rows(
     regret = both["prior_regret"]
     quartile = (regret >= regret.quantile(0.75), regret <= regret.quantile(0.25))
     splits = [
-        ("median", "pooled", "primary", both, median(both)),
-        ("quartile", "pooled", "primary", both, quartile),
-        ("top1_wrong", "pooled", "sensitivity", both, wrong(both)),
-        ("median", "sweep seed", "sensitivity", sweep, median(sweep)),
-        ("top1_wrong", "sweep seed", "sensitivity", sweep, wrong(sweep)),
+        ("median", "pooled", "primary", "ours", both, median(both)),
+        ("quartile", "pooled", "primary", "ours", both, quartile),
+        ("top1_wrong", "pooled", "sensitivity", "ours", both, wrong(both)),
+        ("median", "sweep seed", "sensitivity", "ours", sweep, median(sweep)),
+        ("top1_wrong", "sweep seed", "sensitivity", "ours", sweep, wrong(sweep)),
     ]
-    return [
-        _split_row(name, population, role, part, high, low, level)
-        for name, population, role, part, (high, low) in splits
-    ]
+    if official is not None:
+        other = paired.merge(official[["seed", "episode", "prior_regret"]])
+        splits += [
+            ("median", "pooled", "sensitivity", "official", other, median(other)),
+            ("top1_wrong", "pooled", "sensitivity", "official", other, wrong(other)),
+        ]
+    return [_split_row(*split, level) for split in splits]

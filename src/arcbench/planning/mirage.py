@@ -16,6 +16,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from arcbench.audit.cost_definitions import official_costs
 from arcbench.audit.metrics import joined, per_anchor
 from arcbench.envs.base import Env
 from arcbench.formats import tables
@@ -34,10 +35,13 @@ def first_plan_probe(
     root_seed: int,
     name: str,
     batch: int = 32,
-) -> bytes:
+) -> tuple[bytes, bytes]:
     """The probe table of every episode (seed, episode): its prior Mirage regret and whether
-    its candidates' costs spread (`useful`, tau from `pool`). `pool` holds the families, the
-    horizon and tau of the env's fixed pools; `name` is the model's name in the workflow."""
+    its candidates' costs spread (`useful`, tau from `pool`); and the same under the official
+    evaluation's cost (`arcbench.audit.cost_definitions`, its tau `official_tau`), a
+    sensitivity of the enrichment kept in a table of its own so the first keeps its bytes.
+    `pool` holds the families, the horizon and both taus of the env's fixed pools; `name` is
+    the model's name in the workflow."""
     pool_spec = PoolSpec(
         spec.env,
         "test",
@@ -65,17 +69,25 @@ def first_plan_probe(
             "score": values[scorer.name],
         }
     )
-    per = per_anchor(joined(scores, costs, f"first-plan probe of {spec.env}"))
-    ids = per["anchor_id"].to_numpy()
-    return tables.to_bytes(
-        "mirage_probe",
-        {
-            "env": [spec.env] * len(per),
-            "model": [name] * len(per),
-            "seed": [spec.seeds[a // spec.episodes] for a in ids],
-            "episode": [int(a % spec.episodes) for a in ids],
-            "prior_regret": per["top1_regret"].to_numpy(),
-            "useful": per["useful"].to_numpy(),
-        },
-        metadata={"scorer_class": "diagnostic", "scorer": spec.objective},
-    )
+    where = f"first-plan probe of {spec.env}"
+    official = pq.read_table(
+        io.BytesIO(official_costs(spec.env, anchors, costs, pool["official_tau"]))
+    ).rename_columns(["anchor_id", "cand_id", "true_cost", "useful"])
+
+    def probe_table(cost: pa.Table, definition: dict[str, str]) -> bytes:
+        per = per_anchor(joined(scores, cost, where))
+        ids = per["anchor_id"].to_numpy()
+        return tables.to_bytes(
+            "mirage_probe",
+            {
+                "env": [spec.env] * len(per),
+                "model": [name] * len(per),
+                "seed": [spec.seeds[a // spec.episodes] for a in ids],
+                "episode": [int(a % spec.episodes) for a in ids],
+                "prior_regret": per["top1_regret"].to_numpy(),
+                "useful": per["useful"].to_numpy(),
+            },
+            metadata={"scorer_class": "diagnostic", "scorer": spec.objective, **definition},
+        )
+
+    return probe_table(costs, {}), probe_table(official, {"cost_definition": "official"})

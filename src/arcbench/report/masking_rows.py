@@ -85,8 +85,9 @@ def enrichment(entries: list[Entry], settings: dict[str, Any]) -> list[dict[str,
         if _floor(e):
             continue
         probe = tables.read("mirage_probe", e["probe"]).to_pandas()
+        official = tables.read("mirage_probe", e["official_probe"]).to_pandas()
         label = domain_label(e["env"], ENRICHMENT_DOMAINS)
-        for row in enrichment_rows(_episodes(e), probe, settings["level"]):
+        for row in enrichment_rows(_episodes(e), probe, settings["level"], official):
             rows.append({"env": e["env"], **_run(e), "label": label, **row})
     return rows
 

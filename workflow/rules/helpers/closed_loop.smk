@@ -118,6 +118,9 @@ def masking_entries(wildcards):
             "probe": planned_path(
                 "mirage_probe", primary, objective, env=env, model=model
             ),
+            "official_probe": planned_path(
+                "mirage_probe_official", primary, objective, env=env, model=model
+            ),
         }
         for model, objective, primary in planned_runs()
         for env in config["closed_loop"]["envs"]
@@ -155,6 +158,7 @@ def probe_pool(wildcards):
         "families": envs["families"][wildcards.env],
         "horizon": envs["horizon"],
         "tau": envs["useful_tau"][wildcards.env],
+        "official_tau": config["cost_sensitivity"]["useful_tau"][wildcards.env],
     }
 
 
@@ -165,7 +169,9 @@ def masking_inputs(wildcards):
 
 
 def enrichment_inputs(wildcards):
-    return masking_inputs(wildcards) + [e["probe"] for e in masking_entries(wildcards)]
+    return masking_inputs(wildcards) + entry_files(
+        masking_entries(wildcards), ["probe", "official_probe"]
+    )
 
 
 def filmstrip_settings(wildcards):

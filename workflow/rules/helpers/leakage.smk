@@ -35,7 +35,7 @@ def leakage_inputs(wildcards):
             + [f for env in config["probe"]["envs"] for f in probe_outputs(env)]
             + [f for env in TOPOLOGY_ENVS for f in diagnostic_scores(env)]
             + planned_episodes(masking_entries(wildcards))
-            + [e["probe"] for e in masking_entries(wildcards)]
+            + entry_files(masking_entries(wildcards), ["probe", "official_probe"])
             + [f for env in config["gap"]["envs"] for f in gap_outputs(env)]
             + planned_episodes(
                 cadence_entries(wildcards), "cadence_episodes_seed", CADENCE
@@ -49,7 +49,7 @@ def leakage_inputs(wildcards):
         return gap_outputs(wildcards.env)
     if wildcards.model == "masking":  # the planner's episodes, and its diagnostic probe
         where = [e for e in masking_entries(wildcards) if e["env"] == wildcards.env]
-        return planned_episodes(where) + [e["probe"] for e in where]
+        return planned_episodes(where) + entry_files(where, ["probe", "official_probe"])
     if (
         wildcards.model == "cadence"
     ):  # the planner's episodes with each swapped backbone
