@@ -253,6 +253,15 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
         **attribution,
         "closed_loop_gap": 1,
     }
+    closed_loop_tables = one(
+        "masking",
+        "replan_k",
+        "mirage_enrichment",
+        "paper_comparison",
+        "planning_diagnosis_table",
+        "lewm_development_table",
+        "channel_attribution",
+    )
     cases = {
         # module edited -> jobs expected to rerun (extend as stages land)
         "src/arcbench/infra/store.py": {},  # infrastructure: never reruns anything
@@ -414,24 +423,9 @@ def test_partial_rebuilds_are_precise(smoke: Workflow) -> None:
             "leakage_audit": closed_envs,
             "leakage_audit_all": 1,
         },
-        "src/arcbench/audit/masking.py": one(
-            "masking",
-            "replan_k",
-            "mirage_enrichment",
-            "paper_comparison",
-            "planning_diagnosis_table",
-            "lewm_development_table",
-            "channel_attribution",
-        ),
-        "src/arcbench/audit/attribution.py": one(
-            "masking",
-            "replan_k",
-            "mirage_enrichment",
-            "paper_comparison",
-            "planning_diagnosis_table",
-            "lewm_development_table",
-            "channel_attribution",
-        ),  # the closed-loop tables' row builders are one module
+        "src/arcbench/audit/masking.py": closed_loop_tables,
+        # the closed-loop tables' row builders (arcbench.report.masking_rows) import both
+        "src/arcbench/audit/attribution.py": closed_loop_tables,
     }
     for module, expected in cases.items():
         redrawn = sum(table_of(name) in expected for name in FIGURES)  # reruns with its table

@@ -29,7 +29,7 @@ import torch.nn.functional as F
 
 from arcbench.infra.resume import Resume
 from arcbench.models.checkpoint import load_into
-from arcbench.models.lewm import LeWMConfig, Past, Predictor
+from arcbench.models.lewm import LeWMConfig, LeWorldModel, Past, Predictor
 from arcbench.models.lewm_training import KEEPS, LeWMSettings, window_frames
 from arcbench.models.lewm_training import _lr as learning_rate
 from arcbench.models.lewm_training import _split as train_split
@@ -153,72 +153,18 @@ def train_proprio_only(
 
 
 @dataclass
-class ProprioOnlyModel:
-    """A trained control as the planner uses it (frozen, eval mode): `PlanningWorldModel` with
-    a zero-width latent."""
-
-    config: LeWMConfig
-    predictor: Predictor
-    stats: dict[str, Any]
-    alpha: float = 0.1
-    device: str = "cpu"
+class ProprioOnlyModel(LeWorldModel):
+    """A trained control as the planner uses it (frozen, eval mode): a `lewm` model with no
+    encoder and no projector, whose latent is zero-width. Everything else - the proprio
+    features, the action units, the unroll, the past - is lewm's own."""
 
     def __post_init__(self) -> None:
         self.predictor.to(self.device).eval().requires_grad_(False)
         self._norm = Normalisation.from_stats(self.stats, 5)
 
-    @property
-    def image_size(self) -> int:
-        return self.config.image_size
-
-    @property
-    def history(self) -> int:
-        return self.config.history
-
-    @property
-    def normalisation(self) -> Normalisation:
-        return self._norm
-
     def encode(self, images: np.ndarray, batch: int = 256) -> torch.Tensor:
         """Frames [B, H, W, 3] -> the zero-width latent [B, 1, 0]: the frames are never read."""
         return torch.zeros(len(images), 1, 0, device=self.device)
-
-    @torch.inference_mode()
-    def proprio_features(self, proprio: np.ndarray) -> torch.Tensor:
-        """Raw proprio [B, p] -> normalised, [B, 1, p]."""
-        return torch.from_numpy(self._norm.proprio(proprio, np.float32)).to(self.device)[:, None]
-
-    def model_actions(self, actions: np.ndarray) -> torch.Tensor:
-        """Env-unit actions [C, T, a] -> normalised model actions [T / frameskip, C, A]."""
-        return self._norm.unroll_actions(actions, self.device)
-
-    @torch.inference_mode()
-    def past_context(self, images: np.ndarray, proprio: np.ndarray, actions: np.ndarray) -> Past:
-        """An episode's executed past (as `LeWorldModel.past_context`), its frames unread."""
-        config, n = self.config, len(proprio)
-        past = Past.empty(config, 1, self.device)
-        if n == 0 or config.history == 1:
-            return past
-        fill = slice(config.history - 1 - n, None)
-        past.p[0, fill] = self.proprio_features(proprio)[:, 0]
-        past.a[0, fill] = self.model_actions(actions.reshape(1, -1, actions.shape[-1]))[:, 0]
-        past.valid[0, fill] = 1.0
-        return past
-
-    @torch.inference_mode()
-    def final_latents(
-        self,
-        ctx_v: torch.Tensor,
-        ctx_p: torch.Tensor,
-        actions: torch.Tensor,
-        past: Past | None = None,
-    ) -> tuple[torch.Tensor, torch.Tensor]:
-        """Context [B, 1, *], model actions [H, B, A] -> the zero-width latent and the proprio
-        predicted after the last action, [B, 1, *] each."""
-        if past is not None:
-            past = past.expand(ctx_p.shape[0])
-        z, p = self.predictor.unroll(ctx_v[:, 0], ctx_p[:, 0], actions.to(ctx_p.dtype), past)
-        return z[-1][:, None], p[-1][:, None]
 
 
 def load(
@@ -232,4 +178,4 @@ def load(
     config = LeWMConfig.from_dict(parts["arch"])
     predictor = Predictor(config)
     load_into(predictor, parts["predictor"], f"{predictor_path} ['predictor']")
-    return ProprioOnlyModel(config, predictor, parts["stats"], alpha, device)
+    return ProprioOnlyModel(config, None, None, predictor, parts["stats"], alpha, device)
