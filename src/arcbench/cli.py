@@ -171,16 +171,24 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from arcbench.pools.candidates import env_settings
 
     config = resolved_config(args)
-    study_envs = {"masking": "closed_loop", "cadence": "cadence", "gap": "gap"}[args.study]
+    study_envs = {"masking": "closed_loop", "floor": "closed_loop", "cadence": "cadence"}.get(
+        args.study, args.study
+    )
     if study_envs == "cadence":
         known = list(config["scales"][config.get("scale", "default")]["cadence"]["episodes"])
     else:
         known = list(config[study_envs]["envs"])
     checked_env(args.env, known, args, f"the envs of the {args.study} study")
     where = {"env": args.env, "model": args.model, "planner": args.planner}  # planner: gap only
-    prefix = "" if args.study == "masking" else f"{args.study}_"
-    episodes = tables.read("episodes", layout.path(f"{prefix}episodes", args.results, **where))
-    trajectories = dict(np.load(layout.path(f"{prefix}trajectories", args.results, **where)))
+    names = [f"{args.study}_{name}" for name in ("episodes", "trajectories")]
+    if args.study == "masking":  # under the primary objective, or the further one named
+        where["objective"] = args.objective
+        primary = args.objective is None
+        names = [layout.objective_artifact(n, primary) for n in ("episodes", "trajectories")]
+    elif args.study == "floor":  # the floor named by --model, on the masking study's episodes
+        where.update(study="masking", baseline=args.model)
+    episodes = tables.read("episodes", layout.path(names[0], args.results, **where))
+    trajectories = dict(np.load(layout.path(names[1], args.results, **where)))
     env = make_env(args.env, env_settings(config, args.env))
     bad = replay_stored(env, episodes, trajectories)
     env.close()
@@ -296,7 +304,13 @@ def _replay_command(sub: Any) -> None:
     rep.add_argument("--env", required=True)
     rep.add_argument("--model", default="local")
     rep.add_argument(
-        "--study", choices=("masking", "cadence", "gap"), default="masking", help="whose episodes"
+        "--study",
+        choices=("masking", "floor", "cadence", "gap"),
+        default="masking",
+        help="whose episodes (floor: the floor baseline --model names, e.g. zero_action)",
+    )
+    rep.add_argument(
+        "--objective", help="a further objective of closed_loop.objective (--study masking)"
     )
     rep.add_argument("--planner", default="raw", help="the closed-loop gap's planner (--study gap)")
     rep.add_argument("--results", default="results", help="the workflow's results folder")

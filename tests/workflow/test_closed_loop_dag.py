@@ -200,3 +200,20 @@ def test_adding_an_objective_reruns_only_its_jobs_and_the_tables(smoke: Workflow
     dropped = "closed_loop={'objective': ['official_l2']}"
     jobs = scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS, "--config", dropped).stdout)
     assert set(jobs) <= set(tables) | {"leakage_audit", "leakage_audit_all"}, jobs
+
+
+@pytest.mark.parametrize(
+    ("args", "what"),
+    [
+        (("--model", "lewm", "--objective", "visual_l2"), "lewm"),
+        (("--model", "zero_action", "--study", "floor"), "zero_action"),
+        (("--model", "random_action", "--study", "floor"), "random_action"),
+    ],
+)
+def test_further_objectives_and_floors_replay_exactly(
+    smoke: Workflow, args: tuple[str, ...], what: str
+) -> None:
+    config = str(smoke.repo / "config.yaml")
+    proc = smoke.arcbench("replay", "--env", "pusht", *args, "--config", config)
+    assert proc.returncode == 0, proc.stderr
+    assert f"of pusht/{what}: 0 differ" in proc.stdout
