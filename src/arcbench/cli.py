@@ -171,19 +171,15 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from arcbench.pools.candidates import env_settings
 
     config = resolved_config(args)
-    study_envs = {"masking": "closed_loop", "floor": "closed_loop", "cadence": "cadence"}.get(
-        args.study, args.study
-    )
-    if study_envs == "cadence":
+    if args.study == "cadence":
         known = list(config["scales"][config.get("scale", "default")]["cadence"]["episodes"])
-    else:
-        known = list(config[study_envs]["envs"])
+    else:  # the masking study's envs are the floors' too
+        known = list(config["gap" if args.study == "gap" else "closed_loop"]["envs"])
     checked_env(args.env, known, args, f"the envs of the {args.study} study")
     where = {"env": args.env, "model": args.model, "planner": args.planner}  # planner: gap only
     names = [f"{args.study}_{name}" for name in ("episodes", "trajectories")]
     if args.study == "masking":  # under the primary objective, or the further one named
-        where["objective"] = args.objective
-        primary = args.objective is None
+        where["objective"], primary = args.objective, args.objective is None
         names = [layout.objective_artifact(n, primary) for n in ("episodes", "trajectories")]
     elif args.study == "floor":  # the floor named by --model, on the masking study's episodes
         where.update(study="masking", baseline=args.model)

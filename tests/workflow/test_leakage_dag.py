@@ -18,6 +18,7 @@ def test_real_pipeline_reports_no_leak(smoke: Workflow) -> None:
     logs = smoke.workdir / "logs"
     patterns = ("score/*/*/*.log", "probe_features/*/*.log", "probe_select/*", "probe_evaluate/*")
     patterns += ("masking_episodes/*/*/*.log", "cadence_episodes/*/*/*.log")  # a job per seed
+    patterns += ("masking_episodes/*/*/*/*.log",)  # ... and per further objective
     patterns += ("gap_probe/*.log", "gap_episodes/*/*/*.log")
     traced = [log for pattern in patterns for log in logs.glob(pattern)]
     assert report["checked_jobs"] == len(traced) > 0  # every traced job, none skipped

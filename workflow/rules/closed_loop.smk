@@ -5,6 +5,12 @@
 include: "helpers/closed_loop.smk"
 
 
+wildcard_constraints:
+    objective="official_l2|l1|repr_sim|visual_l2",  # a further objective's folder
+    baseline="|".join(FLOOR_BASELINES),
+    study="masking|development",
+
+
 rule masking_episodes:
     input:
         unpack(model_files),

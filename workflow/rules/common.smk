@@ -28,13 +28,7 @@ try:
     )
     from arcbench.models.plugin_specs import plugin_specs, source_fingerprint
     from arcbench.models.plugin_specs import source_files as plugin_source_files
-    from arcbench.planning.params import (
-        CONTROL_OBJECTIVES,
-        FLOOR_BASELINES,
-        family_objectives,
-        gap_params,
-        study_params,
-    )
+    from arcbench.planning.params import gap_params, study_params
     from arcbench.pools.candidates import env_settings as pool_env_settings
     from arcbench.pools.candidates import spec_from_config
     from arcbench.report.run_notes import run_note
@@ -110,9 +104,6 @@ CLOSED_LOOP_MODELS = (
     config["closed_loop"]["local_families"] if MODEL == "local" else [MODEL]
 )
 LEWM = "lewm" in CLOSED_LOOP_MODELS
-# The floor baselines of the closed-loop tables (arcbench.planning.floors); the local models'
-# dataset statistics give the random floor its action units, so they run under `models: local`.
-FLOORS = config["closed_loop"]["floors"] if MODEL == "local" else []
 # A relative lock folder is the checkout's (committed locks), whatever the working directory;
 # it stays relative when the working directory is the checkout, so that run records (which
 # name their inputs) are the same in every clone.
@@ -192,15 +183,8 @@ wildcard_constraints:
     env="|".join(sorted({env for env, _ in POOLS})),
     split="train|val|test",
     model="|".join(
-        [
-            "local",
-            "local_vjepa",
-            "local_random",
-            "local_ep[0-9]+",
-            "lewm",
-            "proprio_only",
-            "official",
-        ]
+        ["local", "local_vjepa", "local_random", "local_ep[0-9]+", "lewm", "official"]
+        + ["proprio_only"]
         + [f"official_{name}" for name in OFFICIAL_SWAP]
         + list(PLUGINS)
         + ["probe", "diagnostic", "masking", "cadence", "gap"]
@@ -209,6 +193,3 @@ wildcard_constraints:
     planner="|".join(config["gap"]["planners"]),
     variant="dinov2|vjepa|random",
     seed="[0-9]+",
-    objective="official_l2|l1|repr_sim|visual_l2",
-    baseline="|".join(FLOOR_BASELINES),
-    study="masking|development",

@@ -69,25 +69,30 @@ def first_plan_probe(
             "score": values[scorer.name],
         }
     )
-    where = f"first-plan probe of {spec.env}"
     official = pq.read_table(
         io.BytesIO(official_costs(spec.env, anchors, costs, pool["official_tau"]))
     ).rename_columns(["anchor_id", "cand_id", "true_cost", "useful"])
+    return (
+        _probe_table(spec, name, scores, costs, {}),
+        _probe_table(spec, name, scores, official, {"cost_definition": "official"}),
+    )
 
-    def probe_table(cost: pa.Table, definition: dict[str, str]) -> bytes:
-        per = per_anchor(joined(scores, cost, where))
-        ids = per["anchor_id"].to_numpy()
-        return tables.to_bytes(
-            "mirage_probe",
-            {
-                "env": [spec.env] * len(per),
-                "model": [name] * len(per),
-                "seed": [spec.seeds[a // spec.episodes] for a in ids],
-                "episode": [int(a % spec.episodes) for a in ids],
-                "prior_regret": per["top1_regret"].to_numpy(),
-                "useful": per["useful"].to_numpy(),
-            },
-            metadata={"scorer_class": "diagnostic", "scorer": spec.objective, **definition},
-        )
 
-    return probe_table(costs, {}), probe_table(official, {"cost_definition": "official"})
+def _probe_table(
+    spec: StudySpec, name: str, scores: pa.Table, costs: pa.Table, definition: dict[str, str]
+) -> bytes:
+    """The probe table of the model's first-plan scores against one true cost's table."""
+    per = per_anchor(joined(scores, costs, f"first-plan probe of {spec.env}"))
+    ids = per["anchor_id"].to_numpy()
+    return tables.to_bytes(
+        "mirage_probe",
+        {
+            "env": [spec.env] * len(per),
+            "model": [name] * len(per),
+            "seed": [spec.seeds[a // spec.episodes] for a in ids],
+            "episode": [int(a % spec.episodes) for a in ids],
+            "prior_regret": per["top1_regret"].to_numpy(),
+            "useful": per["useful"].to_numpy(),
+        },
+        metadata={"scorer_class": "diagnostic", "scorer": spec.objective, **definition},
+    )

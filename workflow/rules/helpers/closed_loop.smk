@@ -1,4 +1,13 @@
 # Input helpers and params of the closed-loop stage's rules (closed_loop.smk).
+from arcbench.planning.params import (
+    CONTROL_OBJECTIVES,
+    FLOOR_BASELINES,
+    family_objectives,
+)
+
+# The floor baselines of the closed-loop tables (arcbench.planning.floors); the local models'
+# dataset statistics give the random floor its action units, so they run under `models: local`.
+FLOORS = config["closed_loop"]["floors"] if MODEL == "local" else []
 
 
 def planned_study(study, wildcards):
@@ -138,9 +147,15 @@ def planning_plugins():
 
 
 def plugin_masking_entries(wildcards):
-    """Every closed-loop env's episodes under each planning plug-in."""
+    """Every closed-loop env's episodes under each planning plug-in (the primary objective)."""
     return [
-        {"env": env, "model": model, "episodes": path("episodes", env=env, model=model)}
+        {
+            "env": env,
+            "model": model,
+            "objective": config["closed_loop"]["objective"][0],
+            "kind": "model",
+            "episodes": path("episodes", env=env, model=model),
+        }
         for model in planning_plugins()
         for env in config["closed_loop"]["envs"]
     ]
