@@ -63,7 +63,10 @@ def test_worked_examples_are_scored_and_audited_by_the_same_rules(smoke: Workflo
     builtin = builtin[(builtin["env"] == "pointmaze") & (builtin["model"] == "local")]
     builtin = builtin.reset_index(drop=True)
     assert list(ours["model"]) == ["plugin_jepa_wm"]
-    pd.testing.assert_frame_equal(ours.drop(columns="model"), builtin.drop(columns="model"))
+    # (a CSV keeps no dtype: a rate of 1 reads back as an integer in a one-row table)
+    pd.testing.assert_frame_equal(
+        ours.drop(columns="model"), builtin.drop(columns="model"), check_dtype=False
+    )
     record = wf.arcbench("prov", "results/scores/pusht/test/plugin_random/plugin.parquet", "--json")
     assert json.loads(record.stdout)["job"]["rule"] == "score_plugin"
 
