@@ -130,7 +130,9 @@ MASKING = TexSpec(
         ("queries", "Queries $k1/k6$"),
     ],
     "Closed-loop masking: paired episodes (same start, goal and planner noise at every k); only "
-    "the replan interval is manipulated; models trained locally in this DAG unless named.",
+    "the replan interval is manipulated; models trained locally in this DAG unless named. "
+    "Each model row names its planning objective; the control plans without image input, "
+    "and a floor (no model, no planning) has the same success at every $k$.",
     _cells,
 )
 
