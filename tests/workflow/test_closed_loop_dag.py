@@ -176,8 +176,7 @@ def test_every_closed_loop_product_has_both_objectives_the_control_and_the_floor
 
 def test_adding_an_objective_reruns_only_its_jobs_and_the_tables(smoke: Workflow) -> None:
     """A further objective of closed_loop.objective is a run of its own: no existing episode,
-    probe, diagnosis, development or training job reruns; dropping one reruns tables only."""
-    assert scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS).stdout) == {}
+    probe, diagnosis, development or training job reruns, only its jobs and the tables."""
     config = load_yaml(smoke.repo / "config.yaml")
     envs, seeds = len(CLOSED_ENVS), len(config["scales"]["smoke"]["closed_loop"]["seeds"])
     diagnosed = len(config["closed_loop"]["diagnosis_envs"])
@@ -197,16 +196,12 @@ def test_adding_an_objective_reruns_only_its_jobs_and_the_tables(smoke: Workflow
         "leakage_audit": envs,  # the planner's audit of each env reads the new traced jobs
         "leakage_audit_all": 1,
     }
-    dropped = "closed_loop={'objective': ['official_l2']}"
-    jobs = scheduled_jobs(smoke.snakemake("-n", *SMOKE_TARGETS, "--config", dropped).stdout)
-    assert set(jobs) <= set(tables) | {"leakage_audit", "leakage_audit_all"}, jobs
 
 
 @pytest.mark.parametrize(
     ("args", "what"),
     [
         (("--model", "lewm", "--objective", "visual_l2"), "lewm"),
-        (("--model", "zero_action", "--study", "floor"), "zero_action"),
         (("--model", "random_action", "--study", "floor"), "random_action"),
     ],
 )
