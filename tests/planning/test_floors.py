@@ -4,12 +4,13 @@ in the action box or the CEM's initial distribution denormalised, every episode 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from arcbench.envs.pointmaze import PointMazeEnv
 from arcbench.envs.wall import WallEnv
 from arcbench.models.normalisation import Normalisation
-from arcbench.planning.cem import CEMConfig
+from arcbench.planning.cem import CEMConfig, PlanningError
 from arcbench.planning.floors import FLOOR_K, floor_actions, run_floor_study
 from arcbench.planning.study import StudySpec, episode_anchor
 from arcbench.runtime import rng
@@ -73,10 +74,6 @@ def test_every_episode_draws_its_own_random_actions() -> None:
 
 
 def test_an_unknown_baseline_is_refused() -> None:
-    import pytest
-
-    from arcbench.planning.cem import PlanningError
-
     with pytest.raises(PlanningError, match="unknown floor baseline 'sit'"):
         floor_actions("sit", WallEnv(), NORM, 30, 1.0, rng(0))
     assert CEMConfig(iterations=1, samples=2, elites=2, horizon=1).var_scale == 1.0
